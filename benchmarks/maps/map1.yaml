@@ -1,0 +1,1 @@
+# map1 (being written)

@@ -1,0 +1,1 @@
+# map3 (being written)

@@ -1,0 +1,1 @@
+# map4 (being written)

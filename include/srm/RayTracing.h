@@ -1,0 +1,112 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+#ifndef SRM_RAY_TRACING_H
+#define SRM_RAY_TRACING_H
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "srm/GridGeometry.h"
+
+namespace srm
+{
+    /** \brief Clip the segment a -> b to the grid's rectangle (Liang-Barsky).
+        \param[out] t0,t1 parameters of the clipped part on [0, 1] (point = a + t (b - a))
+        \return false when the segment misses the grid. */
+    inline bool clipSegmentToGrid(const GridGeometry &g, const Position &a, const Position &b, double &t0, double &t1)
+    {
+        t0 = 0.0;
+        t1 = 1.0;
+        const Position lo = g.origin;
+        const Position hi = g.maxCorner();
+        const Position d = b - a;
+        for (int k = 0; k < 2; ++k)
+        {
+            if (d[k] == 0.0)
+            {
+                if (a[k] < lo[k] || a[k] > hi[k])
+                    return false;
+                continue;
+            }
+            double ta = (lo[k] - a[k]) / d[k];
+            double tb = (hi[k] - a[k]) / d[k];
+            if (ta > tb)
+                std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+            if (t0 > t1)
+                return false;
+        }
+        return true;
+    }
+
+    /** \brief Visit every cell that the segment a -> b crosses, in order, by the grid traversal of
+        Amanatides & Woo ("A fast voxel traversal algorithm for ray tracing", Eurographics 1987).
+
+        Unlike Bresenham's line, which picks one cell per column or row and so can step diagonally past a
+        cell the segment does cross, this traversal visits every cell whose interior the segment passes
+        through, which is what ray casting into an occupancy grid and collision checking need (a one-cell
+        wall is never jumped over). When the segment passes exactly through a cell corner, the cell on the x
+        side is visited before the y step, so one of the two cells touching the corner is always visited.
+
+        The segment is first clipped to the grid; parts outside the grid are not visited.
+
+        \param action called as `bool action(const Index &cell, double tEnter, double tExit)`, with the
+               parameters on [0, 1] of the segment where it enters and leaves the cell; return false to stop.
+        \return false when the action stopped the traversal, true otherwise. */
+    template <class Action>
+    bool traverseSegment(const GridGeometry &g, const Position &a, const Position &b, Action &&action)
+    {
+        double tc0 = 0.0, tc1 = 1.0;
+        if (g.width <= 0 || g.height <= 0 || !clipSegmentToGrid(g, a, b, tc0, tc1))
+            return true;
+        const double inv = 1.0 / g.resolution;
+        // Grid coordinates: cell (i, j) covers [i, i+1) x [j, j+1).
+        const double ux = (a.x() - g.origin.x()) * inv, uy = (a.y() - g.origin.y()) * inv;
+        const double dx = (b.x() - a.x()) * inv, dy = (b.y() - a.y()) * inv;
+        const double sx = ux + tc0 * dx, sy = uy + tc0 * dy;
+        const double ex = ux + tc1 * dx, ey = uy + tc1 * dy;
+        auto cellOf = [](double v, int n) { return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1); };
+        int x = cellOf(sx, g.width), y = cellOf(sy, g.height);
+        const int endX = cellOf(ex, g.width), endY = cellOf(ey, g.height);
+        const int stepX = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
+        const int stepY = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        const double tDeltaX = stepX != 0 ? std::abs(1.0 / dx) : inf;
+        const double tDeltaY = stepY != 0 ? std::abs(1.0 / dy) : inf;
+        double tMaxX = stepX > 0 ? (x + 1 - ux) / dx : (stepX < 0 ? (x - ux) / dx : inf);
+        double tMaxY = stepY > 0 ? (y + 1 - uy) / dy : (stepY < 0 ? (y - uy) / dy : inf);
+        double tEnter = tc0;
+        // Every step moves one cell closer to the end cell; the bound guards against rounding.
+        const int maxSteps = std::abs(endX - x) + std::abs(endY - y) + 1;
+        for (int step = 0; step <= maxSteps; ++step)
+        {
+            const bool last = (x == endX && y == endY) || step == maxSteps;
+            const double tExit = last ? tc1 : std::min({tMaxX, tMaxY, tc1});
+            if (!action(Index(x, y), tEnter, tExit))
+                return false;
+            if (last)
+                break;
+            tEnter = tExit;
+            if (tMaxX <= tMaxY)
+            {
+                x += stepX;
+                tMaxX += tDeltaX;
+            }
+            else
+            {
+                y += stepY;
+                tMaxY += tDeltaY;
+            }
+            if (x < 0 || y < 0 || x >= g.width || y >= g.height)
+                break;
+        }
+        return true;
+    }
+}  // namespace srm
+
+#endif

@@ -1,0 +1,49 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# srm_add_test(<name> <source> <libs>...): one GoogleTest executable per class under test.
+function(srm_add_test name source)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE
+        SRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        SRM_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps/real")
+    srm_set_warnings(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+# core
+srm_add_test(test_GridGeometry unit/core/test_GridGeometry.cpp srm_core)
+srm_add_test(test_RayTracing unit/core/test_RayTracing.cpp srm_core)
+srm_add_test(test_OccupancyGrid unit/core/test_OccupancyGrid.cpp srm_core)
+srm_add_test(test_DistanceField unit/core/test_DistanceField.cpp srm_core)
+srm_add_test(test_Image unit/core/test_Image.cpp srm_core)
+srm_add_test(test_MapIO unit/core/test_MapIO.cpp srm_core)
+srm_add_test(test_LabelMap unit/core/test_LabelMap.cpp srm_core)
+srm_add_test(test_RealMaps unit/core/test_RealMaps.cpp srm_core)
+
+# evaluation
+srm_add_test(test_World unit/evaluation/test_World.cpp srm_evaluation)
+srm_add_test(test_Laser unit/evaluation/test_Laser.cpp srm_evaluation)
+srm_add_test(test_MapSpec unit/evaluation/test_MapSpec.cpp srm_evaluation)
+srm_add_test(test_EmbeddedMaps unit/evaluation/test_EmbeddedMaps.cpp srm_evaluation)
+
+# command-line program: exit codes and output
+add_test(NAME cli_maps COMMAND srm_cli maps)
+add_test(NAME cli_help COMMAND srm_cli --help)
+add_test(NAME cli_maps_help COMMAND srm_cli maps --help)
+add_test(NAME cli_unknown_subcommand COMMAND srm_cli frobnicate)
+set_tests_properties(cli_unknown_subcommand PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_maps_render COMMAND srm_cli maps --render ${CMAKE_CURRENT_BINARY_DIR}/cli_render)
+set_tests_properties(cli_maps cli_help cli_maps_help cli_unknown_subcommand cli_maps_render PROPERTIES LABELS cli)
+
+# An outside program built against the installed package (examples/), as an OMPL application would.
+add_test(NAME install_consumer
+    COMMAND ${CMAKE_COMMAND}
+        -DBUILD_DIR=${PROJECT_BINARY_DIR}
+        -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+        -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+        -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/install/TestInstall.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)

@@ -31,16 +31,19 @@ find_package(PNG REQUIRED)
 find_package(ompl REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS serialization filesystem system program_options)
 find_package(CLI11 REQUIRED)
+find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
 include(SrmOmpl)  # srm::ompl imported target (Debian's OMPL exports none)
 
 add_subdirectory(srm)
+add_subdirectory(planners)
 add_subdirectory(evaluation)
 add_subdirectory(apps/srm)
 
 # Umbrella target: everything a user links.
 add_library(srm INTERFACE)
 add_library(srm::srm ALIAS srm)
-target_link_libraries(srm INTERFACE srm_core srm_evaluation)
+target_link_libraries(srm INTERFACE srm_core srm_planners srm_evaluation)
 
 if(SRM_BUILD_TESTS)
     enable_testing()

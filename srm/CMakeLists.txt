@@ -5,11 +5,12 @@ add_library(srm_core
     Image.cpp
     MapIO.cpp
     LabelMap.cpp
+    RoadMap.cpp
 )
 add_library(srm::core ALIAS srm_core)
 set_target_properties(srm_core PROPERTIES EXPORT_NAME core OUTPUT_NAME srm_core)
 target_include_directories(srm_core PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(srm_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp PNG::PNG)
+target_link_libraries(srm_core PUBLIC Eigen3::Eigen PRIVATE Boost::boost yaml-cpp PNG::PNG)
 srm_set_warnings(srm_core)

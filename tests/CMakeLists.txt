@@ -23,6 +23,13 @@ srm_add_test(test_MapIO unit/core/test_MapIO.cpp srm_core)
 srm_add_test(test_LabelMap unit/core/test_LabelMap.cpp srm_core)
 srm_add_test(test_RealMaps unit/core/test_RealMaps.cpp srm_core)
 
+srm_add_test(test_RoadMap unit/core/test_RoadMap.cpp srm_core)
+
+# planners
+srm_add_test(test_GridValidityChecker unit/planners/test_GridValidityChecker.cpp srm_planners)
+srm_add_test(test_FootprintValidityChecker unit/planners/test_FootprintValidityChecker.cpp srm_planners)
+srm_add_test(test_GridSetup unit/planners/test_GridSetup.cpp srm_planners)
+
 # evaluation
 srm_add_test(test_World unit/evaluation/test_World.cpp srm_evaluation)
 srm_add_test(test_Laser unit/evaluation/test_Laser.cpp srm_evaluation)

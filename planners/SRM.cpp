@@ -27,6 +27,8 @@ namespace srm
             static const double RANGE_FRACTION = 0.1;
             /** \brief Virtual scans between two searches for a solution. */
             static const unsigned int SCANS_PER_SEARCH = 4;
+            /** \brief Nearest vertices of other trees that a new vertex tries to connect to. */
+            static const std::size_t BRIDGE_CANDIDATES = 8;
         }  // namespace magic
     }  // namespace planners
 }  // namespace srm
@@ -111,6 +113,9 @@ void srm::planners::SRM::freeQueryStates()
     for (auto &entry : queryStates_)
         si_->freeState(entry.second);
     queryStates_.clear();
+    for (auto *st : pendingGoals_)
+        si_->freeState(st);
+    pendingGoals_.clear();
 }
 
 void srm::planners::SRM::clear()
@@ -121,6 +126,7 @@ void srm::planners::SRM::clear()
     startVertices_.clear();
     goalVertices_.clear();
     roadMap_ = given_ ? *given_ : RoadMap();
+    rebuildComponents();
     nextScanVertex_ = 0;
     repairs_ = 0;
     virtualScans_ = 0;
@@ -131,10 +137,13 @@ void srm::planners::SRM::clear()
 void srm::planners::SRM::clearQuery()
 {
     // Keep the road map, including the vertices that the last query added (as PRM keeps its milestones), but
-    // forget which of them were the start and the goal.
-    Planner::clearQuery();
+    // forget which of them were the start and the goal. (Planner::clearQuery() would call clear().)
+    pis_.restart();
     startVertices_.clear();
     goalVertices_.clear();
+    for (auto *st : pendingGoals_)
+        si_->freeState(st);
+    pendingGoals_.clear();
 }
 
 srm::Position srm::planners::SRM::positionOf(const ob::State *state) const
@@ -178,20 +187,57 @@ bool srm::planners::SRM::checkSegment(const ob::State *a, const ob::State *b) co
     return si_->checkMotion(a, b);
 }
 
+std::size_t srm::planners::SRM::findComponent(std::size_t v) const
+{
+    while (v < component_.size() && component_[v] != v)
+    {
+        component_[v] = component_[component_[v]];
+        v = component_[v];
+    }
+    return v;
+}
+
+void srm::planners::SRM::uniteComponents(std::size_t a, std::size_t b)
+{
+    const std::size_t n = roadMap_.vertexCount();
+    while (component_.size() < n)
+        component_.push_back(component_.size());
+    a = findComponent(a);
+    b = findComponent(b);
+    if (a != b)
+        component_[std::max(a, b)] = std::min(a, b);
+}
+
+void srm::planners::SRM::rebuildComponents()
+{
+    component_.clear();
+    const std::size_t n = roadMap_.vertexCount();
+    for (std::size_t v = 0; v < n; ++v)
+        component_.push_back(v);
+    for (const auto &[u, v] : roadMap_.edges())
+        uniteComponents(u, v);
+}
+
+void srm::planners::SRM::addRoadMapEdge(std::size_t u, std::size_t v, double cost)
+{
+    roadMap_.addEdge(u, v, EdgeValidity::Valid, cost);
+    uniteComponents(u, v);
+}
+
 void srm::planners::SRM::updateProgress()
 {
     vertexCount_ = roadMap_.vertexCount();
     edgeCount_ = roadMap_.edgeCount();
 }
 
-std::size_t srm::planners::SRM::connectQueryVertex(std::size_t v)
+std::size_t srm::planners::SRM::connectState(const ob::State *state, const Position &position,
+                                             std::optional<std::size_t> v)
 {
-    const ob::State *state = queryStates_.at(v);
-    std::size_t made = 0;
-    const auto near = roadMap_.nearestK(roadMap_.vertex(v).position, queryConnections_ + 1);
-    for (const std::size_t u : near)
+    // Motions are checked before the vertex exists, so that a goal joins the road map only once connected.
+    std::vector<std::pair<std::size_t, double>> valid;
+    for (const std::size_t u : roadMap_.nearestK(position, queryConnections_ + 1))
     {
-        if (u == v || roadMap_.hasEdge(u, v))
+        if (v && (u == *v || roadMap_.hasEdge(u, *v)))
             continue;
         const auto it = queryStates_.find(u);
         const ob::State *other = it != queryStates_.end() ? it->second : nullptr;
@@ -200,20 +246,33 @@ std::size_t srm::planners::SRM::connectQueryVertex(std::size_t v)
             setPosition(scratchB_, roadMap_.vertex(u).position);
             other = scratchB_;
         }
-        if (si_->checkMotion(state, other))
-        {
-            roadMap_.addEdge(u, v, EdgeValidity::Valid, opt_->motionCost(state, other).value());
-            ++made;
-        }
+        if (valid.size() < queryConnections_ && si_->checkMotion(state, other))
+            valid.emplace_back(u, opt_->motionCost(state, other).value());
     }
-    return made;
+    if (valid.empty())
+        return 0;
+    const std::size_t w = v ? *v : roadMap_.addVertex(position);
+    if (!v)
+        queryStates_[w] = si_->cloneState(state);
+    for (const auto &[u, cost] : valid)
+        addRoadMapEdge(u, w, cost);
+    lastConnected_ = w;
+    return valid.size();
 }
 
-std::size_t srm::planners::SRM::addQueryVertex(const ob::State *state)
+std::optional<std::size_t> srm::planners::SRM::addQueryVertex(const ob::State *state, bool mustConnect)
 {
-    const std::size_t v = roadMap_.addVertex(positionOf(state));
-    queryStates_[v] = si_->cloneState(state);
-    connectQueryVertex(v);
+    const Position p = positionOf(state);
+    std::optional<std::size_t> v;
+    if (connectState(state, p, std::nullopt) > 0)
+        v = lastConnected_;
+    else if (!mustConnect)
+    {
+        // An empty road map (or one the state cannot reach yet) gets the state as a root.
+        v = roadMap_.addVertex(p);
+        queryStates_[*v] = si_->cloneState(state);
+        uniteComponents(*v, *v);
+    }
     updateProgress();
     return v;
 }
@@ -256,13 +315,27 @@ void srm::planners::SRM::growOnce()
         if (!si_->isValid(candidateState))
             continue;
         const auto added = roadMap_.addCandidate(candidate, checker, params_, nullptr, EdgeValidity::Valid);
-        if (added)
-            for (const std::size_t u : roadMap_.neighbors(*added))
-            {
-                setPosition(candidateState, candidate);
-                setPosition(scratchB_, roadMap_.vertex(u).position);
-                roadMap_.edge(u, *added)->cost = opt_->motionCost(candidateState, scratchB_).value();
-            }
+        if (!added)
+            continue;
+        for (const std::size_t u : roadMap_.neighbors(*added))
+        {
+            setPosition(candidateState, candidate);
+            setPosition(scratchB_, roadMap_.vertex(u).position);
+            roadMap_.edge(u, *added)->cost = opt_->motionCost(candidateState, scratchB_).value();
+            uniteComponents(u, *added);
+        }
+        // Beyond Alg. 1: a road map with several roots (a start that a given road map does not reach, several
+        // starts) holds several trees, which Alg. 1's one edge per candidate never joins. A new vertex is also
+        // connected to near vertices of other trees, so the trees merge where they meet.
+        for (const std::size_t u : roadMap_.nearestK(candidate, magic::BRIDGE_CANDIDATES))
+        {
+            if (findComponent(u) == findComponent(*added))
+                continue;
+            setPosition(candidateState, candidate);
+            const ob::State *other = vertexState(u);
+            if (si_->checkMotion(candidateState, other))
+                addRoadMapEdge(u, *added, opt_->motionCost(candidateState, other).value());
+        }
     }
     si_->freeState(originState);
     si_->freeState(rayEnd);
@@ -283,8 +356,11 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
     }
 
+    // Start states become road-map vertices (the root of the road map when it is empty). Goal states join the road
+    // map only when a motion to it is valid: Alg. 1 connects every candidate to one vertex, so a goal added as a
+    // second root would grow a second tree that never meets the first.
     while (const ob::State *st = pis_.nextStart())
-        startVertices_.push_back(addQueryVertex(st));
+        startVertices_.push_back(*addQueryVertex(st, false));
     if (startVertices_.empty())
     {
         OMPL_ERROR("%s: There are no valid initial states!", getName().c_str());
@@ -295,16 +371,15 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         OMPL_ERROR("%s: Insufficient states in sampleable goal region", getName().c_str());
         return ob::PlannerStatus::INVALID_GOAL;
     }
-    if (goal->maxSampleCount() > goalVertices_.size() || goalVertices_.empty())
+    if (goalVertices_.empty() && pendingGoals_.empty())
     {
-        const ob::State *st = goalVertices_.empty() ? pis_.nextGoal(ptc) : pis_.nextGoal();
-        if (st != nullptr)
-            goalVertices_.push_back(addQueryVertex(st));
-        if (goalVertices_.empty())
+        const ob::State *st = pis_.nextGoal(ptc);
+        if (st == nullptr)
         {
             OMPL_ERROR("%s: Unable to find any valid goal states", getName().c_str());
             return ob::PlannerStatus::INVALID_GOAL;
         }
+        pendingGoals_.push_back(si_->cloneState(st));
     }
     OMPL_INFORM("%s: Starting with %zu vertices", getName().c_str(), roadMap_.vertexCount());
 
@@ -320,6 +395,17 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
 
     while (!ptc())
     {
+        for (auto it = pendingGoals_.begin(); it != pendingGoals_.end();)
+        {
+            if (const auto v = addQueryVertex(*it, true))
+            {
+                goalVertices_.push_back(*v);
+                si_->freeState(*it);
+                it = pendingGoals_.erase(it);
+            }
+            else
+                ++it;
+        }
         for (const std::size_t s : startVertices_)
         {
             for (const std::size_t g : goalVertices_)
@@ -339,16 +425,10 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
             break;
         for (unsigned int k = 0; k < magic::SCANS_PER_SEARCH && !ptc(); ++k)
             growOnce();
-        // Retry connecting query vertices that the road map could not reach yet, and sample more goals.
-        for (const std::size_t v : startVertices_)
-            if (roadMap_.neighbors(v).size() < queryConnections_)
-                connectQueryVertex(v);
-        for (const std::size_t v : goalVertices_)
-            if (roadMap_.neighbors(v).size() < queryConnections_)
-                connectQueryVertex(v);
-        if (goal->maxSampleCount() > goalVertices_.size() && pis_.haveMoreGoalStates())
+        // Sample more goal states while the goal region offers them.
+        if (goal->maxSampleCount() > goalVertices_.size() + pendingGoals_.size() && pis_.haveMoreGoalStates())
             if (const ob::State *st = pis_.nextGoal())
-                goalVertices_.push_back(addQueryVertex(st));
+                pendingGoals_.push_back(si_->cloneState(st));
     }
 
     if (best)

@@ -13,4 +13,8 @@ target_include_directories(srm_core PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(srm_core PUBLIC Eigen3::Eigen PRIVATE Boost::boost yaml-cpp PNG::PNG)
+target_compile_definitions(srm_core PRIVATE BOOST_ALLOW_DEPRECATED_HEADERS)
 srm_set_warnings(srm_core)
+# Boost.Geometry 1.74's R-tree k-nearest query trips GCC 12's -Wmaybe-uninitialized inside <bits/stl_heap.h> at -O2
+# (a false positive in Boost's varray); keep it from failing -Werror builds.
+set_source_files_properties(RoadMap.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

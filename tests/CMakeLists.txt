@@ -13,6 +13,14 @@ function(srm_add_test name source)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
+# srm_add_integration_test(<name> <source> <libs>...): as srm_add_test, labelled "integration" (Release CI run only).
+function(srm_add_integration_test name source)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    srm_set_warnings(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 600)
+endfunction()
+
 # core
 srm_add_test(test_GridGeometry unit/core/test_GridGeometry.cpp srm_core)
 srm_add_test(test_RayTracing unit/core/test_RayTracing.cpp srm_core)
@@ -29,6 +37,9 @@ srm_add_test(test_RoadMap unit/core/test_RoadMap.cpp srm_core)
 srm_add_test(test_GridValidityChecker unit/planners/test_GridValidityChecker.cpp srm_planners)
 srm_add_test(test_FootprintValidityChecker unit/planners/test_FootprintValidityChecker.cpp srm_planners)
 srm_add_test(test_GridSetup unit/planners/test_GridSetup.cpp srm_planners)
+
+# integration: planners on the embedded test maps
+srm_add_integration_test(test_SRMPlanner integration/test_SRMPlanner.cpp srm_planners srm_evaluation)
 
 # evaluation
 srm_add_test(test_World unit/evaluation/test_World.cpp srm_evaluation)

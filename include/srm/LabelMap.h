@@ -23,7 +23,8 @@ namespace srm
 
     /** \brief Name of a place type: "room" or "connection". */
     const char *toString(PlaceType type);
-    /** \brief Parse "room" or "connection" (also accepts "corridor" and "hall" for connection). */
+    /** \brief Parse "room" or "connection" (also accepts "corridor" and "hall" for connection), ignoring case;
+        nothing for any other text. */
     std::optional<PlaceType> placeTypeFromString(const std::string &s);
 
     /** \brief One labelled region (room or connection) of a label layer. */

@@ -158,14 +158,22 @@ namespace srm
             void setPosition(ompl::base::State *state, const Position &p) const;
             /** \brief The state of a vertex (its own copy for start and goal vertices). */
             const ompl::base::State *vertexState(std::size_t v) const;
-            /** \brief Connect a start or goal state; returns its vertex. */
-            std::size_t addQueryVertex(const ompl::base::State *state);
-            /** \brief Try to connect \a v to its nearest vertices; returns the number of edges made. */
-            std::size_t connectQueryVertex(std::size_t v);
+            /** \brief Add a start or goal state, connected to its nearest valid vertices; with \a mustConnect, only
+                when at least one motion is valid. */
+            std::optional<std::size_t> addQueryVertex(const ompl::base::State *state, bool mustConnect);
+            /** \brief Connect \a state at \a position (vertex \a v, or a new vertex made only when a motion is valid)
+                to up to queryConnections_ nearest vertices; returns the number of edges made. */
+            std::size_t connectState(const ompl::base::State *state, const Position &position,
+                                     std::optional<std::size_t> v);
             /** \brief One virtual scan of Alg. 1 from a road-map vertex. */
             void growOnce();
             bool checkSegment(const ompl::base::State *a, const ompl::base::State *b) const;
             void updateProgress();
+            /** \brief Union-find over vertex ids: which tree of the road map a vertex belongs to. */
+            std::size_t findComponent(std::size_t v) const;
+            void uniteComponents(std::size_t a, std::size_t b);
+            void rebuildComponents();
+            void addRoadMapEdge(std::size_t u, std::size_t v, double cost);
             void freeQueryStates();
             void freePlannerDataStates() const;
 
@@ -183,6 +191,10 @@ namespace srm
             std::map<std::size_t, ompl::base::State *> queryStates_;
             std::vector<std::size_t> startVertices_;
             std::vector<std::size_t> goalVertices_;
+            // Goal states not connected to the road map yet.
+            std::vector<ompl::base::State *> pendingGoals_;
+            std::size_t lastConnected_{0};
+            mutable std::vector<std::size_t> component_;
             // Vertices in the order they await a virtual scan; then uniform random choice.
             std::size_t nextScanVertex_{0};
 

@@ -109,18 +109,20 @@ TEST(OccupancyGrid, SingleObservationDecidesStateAndClampingHolds)
 TEST(OccupancyGrid, BeamClearsCellsAndMarksItsEnd)
 {
     OccupancyGrid grid(geometry());
-    // From (0.025, 0.025) along +x, hit at 1.0 m: the end point lies at x = 1.025, in cell 41.
+    // From (0.025, 0.025), in cell (20, 20) of a grid with origin (-1, -1), along +x, hit at 1.0 m: the end point
+    // lies at x = 1.025, in cell 40.
     const auto update = grid.integrateScan(singleBeam(0.025, 0.025, 0.0, 1.0));
     const int y = 20;
     for (int x = 20; x < 40; ++x)
         EXPECT_EQ(grid.state(Index(x, y)), CellState::Free) << x;
-    EXPECT_EQ(grid.state(Index(40, y)), CellState::Free);
-    EXPECT_EQ(grid.state(Index(41, y)), CellState::Occupied);
-    EXPECT_EQ(grid.state(Index(42, y)), CellState::Unknown);
+    EXPECT_EQ(grid.state(Index(40, y)), CellState::Occupied);
+    EXPECT_EQ(grid.state(Index(41, y)), CellState::Unknown);
     EXPECT_EQ(grid.state(Index(19, y)), CellState::Unknown);
-    EXPECT_EQ(update.cellsUpdated, 22u);
+    EXPECT_EQ(grid.state(Index(30, y + 1)), CellState::Unknown);
+    EXPECT_EQ(update.cellsUpdated, 21u);
     EXPECT_EQ(update.obstacleChanges, 1u);
-    EXPECT_TRUE((update.obstacleMin == Index(41, y)).all());
+    EXPECT_TRUE((update.obstacleMin == Index(40, y)).all());
+    EXPECT_TRUE((update.obstacleMax == Index(40, y)).all());
 }
 
 TEST(OccupancyGrid, BeamWithoutReturnMarksNoObstacle)
@@ -142,9 +144,10 @@ TEST(OccupancyGrid, HitIsNotClearedByAnotherBeamOfTheSameScan)
     s.angleIncrement = 0.0;
     s.ranges = {0.5, 1.0};
     grid.integrateScan(s);
-    EXPECT_EQ(grid.state(Index(31, 20)), CellState::Occupied);
-    EXPECT_NEAR(grid.probabilityAt(Index(31, 20)), 0.7, 1e-6);
-    EXPECT_EQ(grid.state(Index(41, 20)), CellState::Occupied);
+    // Ends at x = 0.525 (cell 30) and x = 1.025 (cell 40).
+    EXPECT_EQ(grid.state(Index(30, 20)), CellState::Occupied);
+    EXPECT_NEAR(grid.probabilityAt(Index(30, 20)), 0.7, 1e-6);
+    EXPECT_EQ(grid.state(Index(40, 20)), CellState::Occupied);
     // Cells between are updated once (one miss) although two beams cross them.
     EXPECT_NEAR(grid.probabilityAt(Index(25, 20)), 0.4, 1e-6);
 }
@@ -279,7 +282,8 @@ TEST(OccupancyGrid, InformationGainMatchesDenseReference)
     srm::GainRays rays;
     rays.beams = 72;
     rays.maxRange = 3.0;
-    const Position x(0.3, 1.3);
+    // Off the cell corners: a ray through exact corners visits a side cell there that dense sampling would not see.
+    const Position x(0.3123, 1.2781);
     const double got = grid.informationGain(x, rays);
     const double ref = referenceGain(grid, x, rays);
     EXPECT_GT(got, 0.0);

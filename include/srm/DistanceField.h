@@ -1,0 +1,125 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+#ifndef SRM_DISTANCE_FIELD_H
+#define SRM_DISTANCE_FIELD_H
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "srm/GridGeometry.h"
+#include "srm/Types.h"
+
+namespace srm
+{
+    /** \brief Truncated exact Euclidean distance transform of the obstacle cells of a grid.
+
+        @par Short description
+        For every cell, the distance between its centre and the centre of the nearest obstacle cell, exact (no
+        chamfer approximation), computed by the separable algorithm of Felzenszwalb and Huttenlocher: a 1D
+        lower envelope of parabolas along every column, then along every row of the column results, O(cells).
+        Squared distances are kept as exact integers in cells^2; distances are reported in metres.
+
+        The field is truncated at maxDistance: a cell with no obstacle within maxDistance reports exactly
+        maxDistance (and distanceSquaredCells() reports kBeyond). Truncation is what makes update() local, see
+        there. An infinite maxDistance gives the untruncated field (update() then recomputes the whole grid).
+
+        The space outside the grid is free: only obstacle cells inside the grid count as sources, and the
+        grid border is not an obstacle. A grid without obstacles has distance maxDistance everywhere; a newly
+        constructed field is the field of an obstacle-free grid.
+
+        @par External documentation
+        P. F. Felzenszwalb and D. P. Huttenlocher, Distance Transforms of Sampled Functions, Theory of Computing
+        8(19):415-428, 2012. DOI: [10.4086/toc.2012.v008a019](https://doi.org/10.4086/toc.2012.v008a019) */
+    class DistanceField
+    {
+    public:
+        /** \brief Predicate telling whether a cell (always inside the grid) is an obstacle. */
+        using ObstacleTest = std::function<bool(const Index &)>;
+
+        /** \brief distanceSquaredCells() of a cell with no obstacle within maxDistance. */
+        static constexpr std::int64_t kBeyond = std::numeric_limits<std::int64_t>::max();
+
+        /** \brief A field over \a geometry, initially without obstacles.
+            \param geometry the grid; width and height >= 0, resolution > 0 and finite
+            \param maxDistance truncation distance [m], > 0 (may be infinite)
+            @throw InvalidArgument when the geometry or maxDistance is invalid (the message names the value). */
+        DistanceField(const GridGeometry &geometry, double maxDistance);
+
+        /** \brief Recompute the whole field; \a isObstacle is called once for every cell of the grid. */
+        void compute(const ObstacleTest &isObstacle);
+
+        /** \brief Bring the field up to date after the obstacle cells changed inside the box
+            [changedMin, changedMax] (inclusive cell indices; the part outside the grid is ignored).
+
+            Only the cells within the truncation radius R = maxDistance of the box are recomputed, from the
+            obstacle cells within 2R of the box; \a isObstacle (the new state) is called for those source
+            cells only. The result is exactly what compute() would give:
+            - a cell farther than R from every changed cell has the same obstacles within R before and after,
+              and its truncated distance depends only on those, so it cannot change;
+            - a recomputed cell c lies within R of the box, so any obstacle within R of c lies within 2R of
+              the box: the nearest obstacle is among the sources when it is within R, and when it is not, the
+              sources give a distance beyond R as well, so both report the truncated value.
+            Every cell outside the box must be unchanged since the last compute() or update().
+            Cost: O((box side + 4 R / resolution)^2) cells.
+            @throw InvalidArgument when changedMin exceeds changedMax in x or y. */
+        void update(const ObstacleTest &isObstacle, const Index &changedMin, const Index &changedMax);
+
+        /** \brief Distance from the centre of \a cell to the centre of the nearest obstacle cell [m]: 0 for an
+            obstacle cell, maxDistance() when no obstacle is within maxDistance.
+            @throw InvalidArgument when \a cell is outside the grid. */
+        double distance(const Index &cell) const;
+
+        /** \brief distance() of the cell containing \a position [m], or nothing when \a position is outside the
+            grid (or not finite). */
+        std::optional<double> distanceAt(const Position &position) const;
+
+        /** \brief Exact squared distance of \a cell to the nearest obstacle cell [cells^2], or kBeyond when
+            that distance exceeds the truncation radius (truncationSquaredCells()).
+            @throw InvalidArgument when \a cell is outside the grid. */
+        std::int64_t distanceSquaredCells(const Index &cell) const;
+
+        /** \brief The largest squared distance [cells^2] that is stored exactly: floor((maxDistance /
+            resolution)^2), or kBeyond - 1 for an infinite maxDistance. */
+        std::int64_t truncationSquaredCells() const
+        {
+            return limitSq_;
+        }
+
+        /** \brief The truncation distance [m]. */
+        double maxDistance() const
+        {
+            return maxDistance_;
+        }
+
+        /** \brief The grid the field is defined on. */
+        const GridGeometry &geometry() const
+        {
+            return geometry_;
+        }
+
+    private:
+        /** \brief Recompute the cells of the target box [t0, t1] from the obstacles of the source box [s0, s1]
+            (both inside the grid, target inside source). */
+        void computeWindow(const ObstacleTest &isObstacle, const Index &s0, const Index &s1, const Index &t0,
+                           const Index &t1);
+
+        void checkInside(const Index &cell) const;
+
+        GridGeometry geometry_;
+        double maxDistance_;
+        /** \brief Truncation radius, squared [cells^2]. */
+        std::int64_t limitSq_;
+        /** \brief Truncation radius [cells], floor(sqrt(limitSq_)), capped by the grid size. */
+        int margin_;
+        /** \brief Squared distance per cell [cells^2], row-major; kBeyond past the truncation. */
+        std::vector<std::int64_t> squared_;
+    };
+}  // namespace srm
+
+#endif

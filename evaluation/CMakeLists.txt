@@ -14,6 +14,8 @@ add_library(srm_evaluation
     MapSpec.cpp
     EmbeddedMaps.cpp
     Render.cpp
+    ScriptedTour.cpp
+    Snapshot.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedMapData.cpp
 )
 add_library(srm::evaluation ALIAS srm_evaluation)

@@ -46,6 +46,9 @@ srm_add_test(test_World unit/evaluation/test_World.cpp srm_evaluation)
 srm_add_test(test_Laser unit/evaluation/test_Laser.cpp srm_evaluation)
 srm_add_test(test_MapSpec unit/evaluation/test_MapSpec.cpp srm_evaluation)
 srm_add_test(test_EmbeddedMaps unit/evaluation/test_EmbeddedMaps.cpp srm_evaluation)
+srm_add_test(test_ScriptedTour unit/evaluation/test_ScriptedTour.cpp srm_evaluation)
+srm_add_test(test_Snapshot unit/evaluation/test_Snapshot.cpp srm_evaluation)
+srm_add_integration_test(test_RoadMapOnTour integration/test_RoadMapOnTour.cpp srm_evaluation srm_planners)
 
 # command-line program: exit codes and output
 add_test(NAME cli_maps COMMAND srm_cli maps)

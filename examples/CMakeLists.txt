@@ -7,3 +7,6 @@ find_package(srm 0.1 REQUIRED)
 
 add_executable(map_statistics map_statistics.cpp)
 target_link_libraries(map_statistics PRIVATE srm::srm)
+
+add_executable(plan_with_srm plan_with_srm.cpp)
+target_link_libraries(plan_with_srm PRIVATE srm::srm)

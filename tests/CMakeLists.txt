@@ -57,7 +57,12 @@ add_test(NAME cli_maps_help COMMAND srm_cli maps --help)
 add_test(NAME cli_unknown_subcommand COMMAND srm_cli frobnicate)
 set_tests_properties(cli_unknown_subcommand PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli_maps_render COMMAND srm_cli maps --render ${CMAKE_CURRENT_BINARY_DIR}/cli_render)
-set_tests_properties(cli_maps cli_help cli_maps_help cli_unknown_subcommand cli_maps_render PROPERTIES LABELS cli)
+add_test(NAME cli_maps_export COMMAND srm_cli maps --export ${CMAKE_CURRENT_BINARY_DIR}/cli_export)
+add_test(NAME cli_maps_bad_resolution COMMAND srm_cli maps --resolution -1)
+add_test(NAME cli_maps_unwritable_dir COMMAND srm_cli maps --render /proc/srm-cannot-write-here)
+set_tests_properties(cli_maps_bad_resolution cli_maps_unwritable_dir PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(cli_maps cli_help cli_maps_help cli_unknown_subcommand cli_maps_render cli_maps_export
+    cli_maps_bad_resolution cli_maps_unwritable_dir PROPERTIES LABELS cli)
 
 # An outside program built against the installed package (examples/), as an OMPL application would.
 add_test(NAME install_consumer

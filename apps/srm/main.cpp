@@ -3,7 +3,7 @@
  *********************************************************************/
 
 // The `srm` command-line program. Subcommands:
-//   srm maps [--resolution R] [--render DIR]   the embedded test maps and their statistics
+//   srm maps [--resolution R] [--render DIR] [--export DIR]   the embedded test maps and their statistics
 
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "srm/Exceptions.h"
+#include "srm/MapIO.h"
 #include "srm/evaluation/EmbeddedMaps.h"
 #include "srm/evaluation/MapSpec.h"
 #include "srm/evaluation/Render.h"
@@ -23,6 +24,7 @@ namespace
     {
         double resolution{0.05};
         std::string renderDir;
+        std::string exportDir;
         int scale{2};
     };
 
@@ -31,6 +33,8 @@ namespace
         namespace ev = srm::evaluation;
         if (!options.renderDir.empty())
             std::filesystem::create_directories(options.renderDir);
+        if (!options.exportDir.empty())
+            std::filesystem::create_directories(options.exportDir);
         std::printf("%-6s %-10s %8s %10s %10s %6s %12s  %s\n", "map", "cells", "res[m]", "footprint", "free[m2]",
                     "rooms", "connections", "description");
         for (const auto &name : ev::embeddedMapNames())
@@ -49,9 +53,17 @@ namespace
                 const auto path = (std::filesystem::path(options.renderDir) / (name + ".png")).string();
                 ev::previewCanvas(rendered, preview).save(path);
             }
+            if (!options.exportDir.empty())
+            {
+                const std::filesystem::path dir(options.exportDir);
+                srm::saveMap((dir / (name + ".yaml")).string(), rendered.map);
+                srm::saveLabelMap((dir / (name + "_labels.yaml")).string(), rendered.labels);
+            }
         }
         if (!options.renderDir.empty())
             std::printf("previews written to %s\n", options.renderDir.c_str());
+        if (!options.exportDir.empty())
+            std::printf("map_server maps and label layers written to %s\n", options.exportDir.c_str());
         return 0;
     }
 }  // namespace
@@ -69,6 +81,9 @@ int main(int argc, char **argv)
         ->check(CLI::Range(0.005, 1.0))
         ->capture_default_str();
     mapsCmd->add_option("--render", maps.renderDir, "Write one preview PNG per map into this folder");
+    mapsCmd->add_option("--export", maps.exportDir,
+                        "Write each map as a ROS map_server map (NAME.yaml + NAME.pgm) and its ground-truth label "
+                        "layer (NAME_labels.yaml + NAME_labels.pgm) into this folder");
     mapsCmd->add_option("--scale", maps.scale, "Pixels per cell in the previews")
         ->check(CLI::Range(1, 8))
         ->capture_default_str();

@@ -13,3 +13,7 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/build -DCMAKE_PREF
     -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build -j2)
 run(${WORK_DIR}/build/map_statistics)
+# The installed command-line program exports the embedded maps as map_server files; plan on one with SRM.
+run(${WORK_DIR}/prefix/bin/srm maps --export ${WORK_DIR}/maps)
+run(${WORK_DIR}/build/plan_with_srm ${WORK_DIR}/maps/map2.yaml)
+run(${WORK_DIR}/build/plan_with_srm ${WORK_DIR}/maps/map2.yaml 1.6 6.0 18.0 6.0)

@@ -10,3 +10,21 @@ add_executable(bench_roadmap bench_roadmap.cpp)
 target_link_libraries(bench_roadmap PRIVATE srm_evaluation benchmark::benchmark)
 srm_set_warnings(bench_roadmap)
 set_target_properties(bench_roadmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Side-by-side planner comparison (the paper's Table I): SRM on the exploration road map vs RRT*.
+add_executable(srm_vs_rrtstar srm_vs_rrtstar.cpp)
+target_link_libraries(srm_vs_rrtstar PRIVATE srm_planners srm_evaluation)
+srm_set_warnings(srm_vs_rrtstar)
+set_target_properties(srm_vs_rrtstar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Smoke runs, so that the benchmark programs keep working (ctest -L benchmark-smoke; timings here mean nothing).
+if(SRM_BUILD_TESTS)
+    add_test(NAME smoke_bench_occupancy_grid COMMAND bench_occupancy_grid --benchmark_min_time=0.001)
+    add_test(NAME smoke_bench_roadmap COMMAND bench_roadmap --benchmark_min_time=0.001 --benchmark_filter=Query/300)
+    add_test(NAME smoke_srm_vs_rrtstar COMMAND srm_vs_rrtstar --queries 2 --maps map1 --csv
+        ${CMAKE_CURRENT_BINARY_DIR}/smoke_srm_vs_rrtstar.csv)
+    add_test(NAME smoke_srm_vs_rrtstar_bad_option COMMAND srm_vs_rrtstar --fraction 2)
+    set_tests_properties(smoke_srm_vs_rrtstar_bad_option PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_bench_occupancy_grid smoke_bench_roadmap smoke_srm_vs_rrtstar
+        smoke_srm_vs_rrtstar_bad_option PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
+endif()

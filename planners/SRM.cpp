@@ -27,8 +27,8 @@ namespace srm
             static const double RANGE_FRACTION = 0.1;
             /** \brief Virtual scans between two searches for a solution. */
             static const unsigned int SCANS_PER_SEARCH = 4;
-            /** \brief Nearest vertices of other trees that a new vertex tries to connect to. */
-            static const std::size_t BRIDGE_CANDIDATES = 8;
+            /** \brief Default bridging and reconnection radius [m]. */
+            static const double BRIDGE_RADIUS = 2.0;
         }  // namespace magic
     }  // namespace planners
 }  // namespace srm
@@ -44,6 +44,8 @@ srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si) : ob::Planner(si, "SR
     specs_.multithreaded = false;
     specs_.directed = false;
     raysPerScan_ = magic::RAYS_PER_SCAN;
+    bridgeRadius_ = magic::BRIDGE_RADIUS;
+    reconnectRadius_ = magic::BRIDGE_RADIUS;
 
     Planner::declareParam<double>("range", this, &SRM::setRange, &SRM::getRange, "0.:0.5:100.");
     Planner::declareParam<unsigned int>("rays_per_scan", this, &SRM::setRaysPerScan, &SRM::getRaysPerScan, "4:4:720");
@@ -53,6 +55,9 @@ srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si) : ob::Planner(si, "SR
                                         &SRM::getMaxConnectionAttempts, "1:1:100");
     Planner::declareParam<unsigned int>("query_connections", this, &SRM::setQueryConnections,
                                         &SRM::getQueryConnections, "1:1:50");
+    Planner::declareParam<double>("bridge_radius", this, &SRM::setBridgeRadius, &SRM::getBridgeRadius, "0.:0.5:20.");
+    Planner::declareParam<double>("reconnect_radius", this, &SRM::setReconnectRadius, &SRM::getReconnectRadius,
+                                  "0.:0.5:20.");
     Planner::declareParam<bool>("grow_given_roadmap", this, &SRM::setGrowGivenRoadMap, &SRM::getGrowGivenRoadMap,
                                 "0,1");
 
@@ -126,7 +131,6 @@ void srm::planners::SRM::clear()
     startVertices_.clear();
     goalVertices_.clear();
     roadMap_ = given_ ? *given_ : RoadMap();
-    rebuildComponents();
     nextScanVertex_ = 0;
     repairs_ = 0;
     virtualScans_ = 0;
@@ -187,43 +191,6 @@ bool srm::planners::SRM::checkSegment(const ob::State *a, const ob::State *b) co
     return si_->checkMotion(a, b);
 }
 
-std::size_t srm::planners::SRM::findComponent(std::size_t v) const
-{
-    while (v < component_.size() && component_[v] != v)
-    {
-        component_[v] = component_[component_[v]];
-        v = component_[v];
-    }
-    return v;
-}
-
-void srm::planners::SRM::uniteComponents(std::size_t a, std::size_t b)
-{
-    const std::size_t n = roadMap_.vertexCount();
-    while (component_.size() < n)
-        component_.push_back(component_.size());
-    a = findComponent(a);
-    b = findComponent(b);
-    if (a != b)
-        component_[std::max(a, b)] = std::min(a, b);
-}
-
-void srm::planners::SRM::rebuildComponents()
-{
-    component_.clear();
-    const std::size_t n = roadMap_.vertexCount();
-    for (std::size_t v = 0; v < n; ++v)
-        component_.push_back(v);
-    for (const auto &[u, v] : roadMap_.edges())
-        uniteComponents(u, v);
-}
-
-void srm::planners::SRM::addRoadMapEdge(std::size_t u, std::size_t v, double cost)
-{
-    roadMap_.addEdge(u, v, EdgeValidity::Valid, cost);
-    uniteComponents(u, v);
-}
-
 void srm::planners::SRM::updateProgress()
 {
     vertexCount_ = roadMap_.vertexCount();
@@ -255,7 +222,7 @@ std::size_t srm::planners::SRM::connectState(const ob::State *state, const Posit
     if (!v)
         queryStates_[w] = si_->cloneState(state);
     for (const auto &[u, cost] : valid)
-        addRoadMapEdge(u, w, cost);
+        roadMap_.addEdge(u, w, EdgeValidity::Valid, cost);
     lastConnected_ = w;
     return valid.size();
 }
@@ -271,7 +238,6 @@ std::optional<std::size_t> srm::planners::SRM::addQueryVertex(const ob::State *s
         // An empty road map (or one the state cannot reach yet) gets the state as a root.
         v = roadMap_.addVertex(p);
         queryStates_[*v] = si_->cloneState(state);
-        uniteComponents(*v, *v);
     }
     updateProgress();
     return v;
@@ -292,6 +258,10 @@ void srm::planners::SRM::growOnce()
     ob::State *candidateState = si_->allocState();
 
     const double offset = rng_.uniform01() * 2.0 * M_PI / raysPerScan_;
+    // Beyond Alg. 1: bridging edges join the trees that several roots (starts, a given road map that a start does
+    // not reach) or lazy deletions leave behind (RoadMapParams::bridgeRadius).
+    RoadMapParams params = params_;
+    params.bridgeRadius = bridgeRadius_;
     auto checker = [this, candidateState](const Position &a, const Position &b) {
         setPosition(candidateState, a);
         setPosition(scratchB_, b);
@@ -314,27 +284,15 @@ void srm::planners::SRM::growOnce()
         setPosition(candidateState, candidate);
         if (!si_->isValid(candidateState))
             continue;
-        const auto added = roadMap_.addCandidate(candidate, checker, params_, nullptr, EdgeValidity::Valid);
+        const auto added = roadMap_.addCandidate(candidate, checker, params, nullptr, EdgeValidity::Valid);
         if (!added)
             continue;
+        // Edge costs from the objective (the road map made them lengths), for the Alg. 1 edge and the bridges.
         for (const std::size_t u : roadMap_.neighbors(*added))
         {
             setPosition(candidateState, candidate);
             setPosition(scratchB_, roadMap_.vertex(u).position);
             roadMap_.edge(u, *added)->cost = opt_->motionCost(candidateState, scratchB_).value();
-            uniteComponents(u, *added);
-        }
-        // Beyond Alg. 1: a road map with several roots (a start that a given road map does not reach, several
-        // starts) holds several trees, which Alg. 1's one edge per candidate never joins. A new vertex is also
-        // connected to near vertices of other trees, so the trees merge where they meet.
-        for (const std::size_t u : roadMap_.nearestK(candidate, magic::BRIDGE_CANDIDATES))
-        {
-            if (findComponent(u) == findComponent(*added))
-                continue;
-            setPosition(candidateState, candidate);
-            const ob::State *other = vertexState(u);
-            if (si_->checkMotion(candidateState, other))
-                addRoadMapEdge(u, *added, opt_->motionCost(candidateState, other).value());
         }
     }
     si_->freeState(originState);
@@ -384,6 +342,7 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
     OMPL_INFORM("%s: Starting with %zu vertices", getName().c_str(), roadMap_.vertexCount());
 
     const bool mayGrow = !given_ || growGiven_;
+    roadMap_.setReconnection(reconnectRadius_);
     auto stop = [&ptc] { return ptc(); };
     std::optional<RoadMapPath> best;
     auto segment = [this](const Position &a, const Position &b) {

@@ -5,6 +5,7 @@
 #include "srm/RoadMap.h"
 
 #include <algorithm>
+#include <tuple>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -230,12 +231,55 @@ namespace srm
                                   std::to_string(maxConnectionAttempts));
         if (beamStride < 1)
             throw InvalidArgument("RoadMapParams.beamStride must be >= 1, got " + std::to_string(beamStride));
+        if (!(bridgeRadius >= 0.0) || !std::isfinite(bridgeRadius))
+            throw InvalidArgument("RoadMapParams.bridgeRadius must be finite and >= 0 [m], got " +
+                                  numberString(bridgeRadius));
+        if (maxBridges < 1)
+            throw InvalidArgument("RoadMapParams.maxBridges must be >= 1, got " + std::to_string(maxBridges));
     }
 
     struct RoadMap::Impl
     {
         Graph graph;
         RTree rtree;
+
+        /** \brief Union-find over vertices by the non-Invalid edges; rebuilt lazily after an edge deletion. */
+        mutable std::vector<std::size_t> component;
+        mutable bool componentsDirty{true};
+        /** \brief Reconnection after lazy deletions (setReconnection()); 0 = off. */
+        double reconnectRadius{0.0};
+        std::size_t reconnectAttempts{20};
+
+        std::size_t findComponent(std::size_t v) const
+        {
+            if (componentsDirty)
+                rebuildComponents();
+            while (component[v] != v)
+            {
+                component[v] = component[component[v]];
+                v = component[v];
+            }
+            return v;
+        }
+
+        void unite(std::size_t a, std::size_t b) const
+        {
+            a = findComponent(a);
+            b = findComponent(b);
+            if (a != b)
+                component[std::max(a, b)] = std::min(a, b);
+        }
+
+        void rebuildComponents() const
+        {
+            componentsDirty = false;
+            component.resize(size());
+            for (std::size_t v = 0; v < component.size(); ++v)
+                component[v] = v;
+            for (const auto e : boost::make_iterator_range(boost::edges(graph)))
+                if (graph[e].validity != EdgeValidity::Invalid)
+                    unite(boost::source(e, graph), boost::target(e, graph));
+        }
 
         /** \brief A* scratch: cost-to-come and parent of the vertices stamped with the current search. */
         std::vector<double> g;
@@ -283,6 +327,8 @@ namespace srm
             attributes.position = p;
             const std::size_t id = boost::add_vertex(attributes, graph);
             rtree.insert(RTreeValue(toPoint(p), id));
+            if (!componentsDirty)
+                component.push_back(id);
             return id;
         }
 
@@ -312,9 +358,14 @@ namespace srm
             attributes.cost = cost ? *cost : attributes.length;
             attributes.validity = validity;
             if (RoadMapEdge *existing = findEdge(u, v))
+            {
                 *existing = attributes;
+                componentsDirty = true;  // the edge may have been Invalid before
+            }
             else
                 boost::add_edge(u, v, attributes, graph);
+            if (!componentsDirty && validity != EdgeValidity::Invalid)
+                unite(u, v);
         }
 
         /** \brief The segment of edge u-v, always checked from the lower id to the higher, so that an edge gets the
@@ -324,6 +375,81 @@ namespace srm
             if (u > v)
                 std::swap(u, v);
             return check(position(u), position(v));
+        }
+
+        /** \brief Connect new vertex \a v to the nearest vertex of each other component within params.bridgeRadius
+            (at most params.maxBridges edges and params.maxConnectionAttempts checks). */
+        void bridge(std::size_t v, const SegmentChecker &check, const RoadMapParams &params, GrowthStats &stats,
+                    EdgeValidity newEdgeValidity)
+        {
+            const Position p = position(v);
+            const Point q = toPoint(p);
+            int checks = 0, made = 0;
+            std::vector<std::size_t> joined;
+            for (auto it = rtree.qbegin(bgi::nearest(q, static_cast<unsigned>(std::min<std::size_t>(size(), 64))));
+                 it != rtree.qend() && checks < params.maxConnectionAttempts && made < params.maxBridges; ++it)
+            {
+                const std::size_t u = it->second;
+                if (u == v)
+                    continue;
+                if ((position(u) - p).norm() > params.bridgeRadius)
+                    break;
+                const std::size_t cu = findComponent(u);
+                if (cu == findComponent(v) ||
+                    std::find(joined.begin(), joined.end(), cu) != joined.end())
+                    continue;
+                ++checks;
+                if (check)
+                    ++stats.segmentChecks;
+                if (check && !check(position(u), p))
+                    continue;
+                joined.push_back(cu);
+                addEdge(u, v, newEdgeValidity, std::nullopt);
+                ++stats.bridges;
+                ++made;
+            }
+        }
+
+        /** \brief After the deletion of edge u-v: when u and v are no longer connected, join their two components by the
+            shortest free segment between a vertex near u or v of one and a vertex of the other, both within
+            reconnectRadius, trying pairs shortest first (at most reconnectAttempts checks). Returns the edges made. */
+        std::size_t reconnect(std::size_t u, std::size_t v, const SegmentChecker &check, std::size_t &checks)
+        {
+            const std::size_t cu = findComponent(u), cv = findComponent(v);
+            if (cu == cv)
+                return 0;
+            std::vector<std::size_t> near;
+            for (const std::size_t end : {u, v})
+            {
+                const Position c = position(end);
+                const double r = reconnectRadius;
+                const Box box(Point(c.x() - r, c.y() - r), Point(c.x() + r, c.y() + r));
+                for (auto it = rtree.qbegin(bgi::intersects(box)); it != rtree.qend(); ++it)
+                    if ((position(it->second) - c).norm() <= r)
+                        near.push_back(it->second);
+            }
+            std::sort(near.begin(), near.end());
+            near.erase(std::unique(near.begin(), near.end()), near.end());
+            std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
+            for (const std::size_t a : near)
+                if (findComponent(a) == cu)
+                    for (const std::size_t b : near)
+                        if (findComponent(b) == cv)
+                            pairs.emplace_back((position(a) - position(b)).norm(), a, b);
+            std::sort(pairs.begin(), pairs.end());
+            std::size_t tried = 0;
+            for (const auto &[d, a, b] : pairs)
+            {
+                if (tried++ >= reconnectAttempts)
+                    break;
+                ++checks;
+                if (checkEdge(check, a, b))
+                {
+                    addEdge(a, b, EdgeValidity::Valid, std::nullopt);
+                    return 1;
+                }
+            }
+            return 0;
         }
 
         /** \brief Alg. 1's rule for one candidate; params already validated. */
@@ -364,6 +490,8 @@ namespace srm
                 const std::size_t v = addVertex(p);
                 addEdge(id, v, newEdgeValidity, std::nullopt);
                 ++stats.added;
+                if (params.bridgeRadius > 0.0)
+                    bridge(v, check, params, stats, newEdgeValidity);
                 return v;
             }
             ++stats.droppedNoConnection;
@@ -509,6 +637,7 @@ namespace srm
         m.checkVertex(u);
         m.checkVertex(v);
         boost::remove_edge(u, v, m.graph);
+        m.componentsDirty = true;
     }
 
     bool RoadMap::hasEdge(std::size_t u, std::size_t v) const
@@ -703,8 +832,11 @@ namespace srm
                     else
                     {
                         boost::remove_edge(u, v, m.graph);
+                        m.componentsDirty = true;
                         ++result.repairs;
                         valid = false;
+                        if (m.reconnectRadius > 0.0)
+                            result.reconnections += m.reconnect(u, v, check, result.edgeChecks);
                     }
                 }
             }
@@ -739,6 +871,35 @@ namespace srm
         std::reverse(result.vertices.begin(), result.vertices.end());
         result.cost = m.pathCost(result.vertices);
         return result;
+    }
+
+    void RoadMap::setReconnection(double radius, std::size_t attempts)
+    {
+        if (!(radius >= 0.0) || !std::isfinite(radius))
+            throw InvalidArgument("RoadMap::setReconnection: radius must be finite and >= 0 [m], got " +
+                                  numberString(radius));
+        impl().reconnectRadius = radius;
+        impl().reconnectAttempts = attempts;
+    }
+
+    double RoadMap::reconnectionRadius() const
+    {
+        return impl().reconnectRadius;
+    }
+
+    std::size_t RoadMap::component(std::size_t v) const
+    {
+        impl().checkVertex(v);
+        return impl().findComponent(v);
+    }
+
+    std::size_t RoadMap::componentCount() const
+    {
+        const Impl &m = impl();
+        std::size_t n = 0;
+        for (std::size_t v = 0; v < m.size(); ++v)
+            n += m.findComponent(v) == v;
+        return n;
     }
 
     void RoadMap::invalidateChecks()
@@ -885,6 +1046,8 @@ namespace srm
         Impl &m = impl();
         m.graph.clear();
         m.rtree.clear();
+        m.component.clear();
+        m.componentsDirty = true;
         m.g.clear();
         m.parent.clear();
         m.stamp.clear();

@@ -82,6 +82,15 @@ namespace srm
         int maxConnectionAttempts{10};
         /** \brief Use every k-th beam of a scan for a candidate, >= 1 (1 = every beam, as in Alg. 1). */
         int beamStride{1};
+        /** \brief Beyond Alg. 1 (0 = off, Alg. 1 exactly): a new vertex also connects to the nearest vertex of every
+            *other* connected component within this distance whose segment is free [m].
+
+            Alg. 1 gives each candidate one edge, so G is a tree; when lazy validation deletes an edge that turned out
+            blocked, the tree splits for good and its parts never join again. With bridging, parts that meet again
+            are reconnected (and a road map with several roots merges). */
+        double bridgeRadius{0.0};
+        /** \brief At most this many bridging edges per new vertex, >= 1. */
+        int maxBridges{2};
 
         /** \brief Check the ranges above. \throw InvalidArgument naming the field and value. */
         void validate() const;
@@ -101,6 +110,8 @@ namespace srm
         std::size_t droppedNoConnection{0};
         /** \brief Calls of the segment checker. */
         std::size_t segmentChecks{0};
+        /** \brief Bridging edges made (RoadMapParams::bridgeRadius). */
+        std::size_t bridges{0};
         /** \brief True when grow() added the scan origin as the root of an empty road map (not counted in added). */
         bool rootAdded{false};
     };
@@ -114,6 +125,8 @@ namespace srm
         double cost{0.0};
         /** \brief Edges found invalid and deleted while answering this query. */
         std::size_t repairs{0};
+        /** \brief Edges made to rejoin the road map after deletions (setReconnection()). */
+        std::size_t reconnections{0};
         /** \brief Searches run (1 + re-searches after repairs). */
         std::size_t searches{0};
         /** \brief Vertices expanded, summed over all searches. */
@@ -249,6 +262,21 @@ namespace srm
         /** \brief Dijkstra (boost::dijkstra_shortest_paths) on the edge costs, skipping Invalid edges, without any
             validation (reference for tests). \throw InvalidArgument when start or goal is not a vertex. */
         std::optional<RoadMapPath> dijkstra(std::size_t start, std::size_t goal) const;
+
+        /** \brief Beyond the paper: when lazy validation in findPath() deletes an edge whose two ends are then no longer
+            connected (G is a tree under Alg. 1, so every deletion splits it), join the two parts again by the
+            shortest free segment between vertices within \a radius of the deleted edge's ends (at most \a attempts
+            checks, made with findPath()'s checker; the new edge is Valid). 0 turns it off (the paper's rule).
+            The setting is part of the road map (copied with it, not saved). \throw InvalidArgument for a bad radius. */
+        void setReconnection(double radius, std::size_t attempts = 20);
+        /** \brief The reconnection radius [m] (0 = off). */
+        double reconnectionRadius() const;
+
+        /** \brief Representative vertex of \a v's connected component, by the edges that are not Invalid (vertices
+            with equal representatives are connected). \throw InvalidArgument for an unknown id. */
+        std::size_t component(std::size_t v) const;
+        /** \brief Number of connected components. */
+        std::size_t componentCount() const;
 
         /** \brief Mark every checked edge (Valid or Invalid) Unchecked, after the map changed (e.g. when loading the
             road map on another map). */

@@ -251,7 +251,7 @@ TEST(SRMPlanner, BenchmarkLogHasParametersAndProperties)
     bench.addPlanner(std::make_shared<SRM>(p.ss->getSpaceInformation()));
     bench.addPlanner(std::make_shared<og::RRTstar>(p.ss->getSpaceInformation()));
     bench.addPlanner(std::make_shared<og::LazyPRM>(p.ss->getSpaceInformation()));
-    ompl::tools::Benchmark::Request request(0.3, 1000.0, 2, 0.5, false, true, false);
+    ompl::tools::Benchmark::Request request(0.3, 1000.0, 2, 0.5, false, false, false);  // no console files
     bench.benchmark(request);
     const auto file = (std::filesystem::temp_directory_path() / "srm_benchmark_test.log").string();
     ASSERT_TRUE(bench.saveResultsToFile(file.c_str()));
@@ -263,6 +263,8 @@ TEST(SRMPlanner, BenchmarkLogHasParametersAndProperties)
     EXPECT_NE(log.find("geometric_SRM"), std::string::npos);
     EXPECT_NE(log.find("min_vertex_distance"), std::string::npos);
     EXPECT_NE(log.find("rays_per_scan"), std::string::npos);
+    EXPECT_NE(log.find("bridge_radius"), std::string::npos);
+    EXPECT_NE(log.find("reconnect_radius"), std::string::npos);
     EXPECT_NE(log.find("lazy repairs INTEGER"), std::string::npos);
     EXPECT_NE(log.find("geometric_RRTstar"), std::string::npos);
     EXPECT_NE(log.find("geometric_LazyPRM"), std::string::npos);

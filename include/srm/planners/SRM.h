@@ -128,6 +128,26 @@ namespace srm
             {
                 return queryConnections_;
             }
+            /** \brief Radius within which a vertex added by a virtual scan also connects to the nearest vertex of each
+                other connected component (RoadMapParams::bridgeRadius) [m]; 0 turns bridging off (Alg. 1 exactly). */
+            void setBridgeRadius(double r)
+            {
+                bridgeRadius_ = r;
+            }
+            double getBridgeRadius() const
+            {
+                return bridgeRadius_;
+            }
+            /** \brief Radius of the reconnection after lazy deletions (RoadMap::setReconnection()) [m]; 0 turns it off
+                (the paper's rule: delete and search again). */
+            void setReconnectRadius(double r)
+            {
+                reconnectRadius_ = r;
+            }
+            double getReconnectRadius() const
+            {
+                return reconnectRadius_;
+            }
             /** \brief Whether solve() may grow the road map by virtual scans (always in standalone mode; with a
                 given road map only when this is true). */
             void setGrowGivenRoadMap(bool grow)
@@ -169,11 +189,6 @@ namespace srm
             void growOnce();
             bool checkSegment(const ompl::base::State *a, const ompl::base::State *b) const;
             void updateProgress();
-            /** \brief Union-find over vertex ids: which tree of the road map a vertex belongs to. */
-            std::size_t findComponent(std::size_t v) const;
-            void uniteComponents(std::size_t a, std::size_t b);
-            void rebuildComponents();
-            void addRoadMapEdge(std::size_t u, std::size_t v, double cost);
             void freeQueryStates();
             void freePlannerDataStates() const;
 
@@ -183,6 +198,8 @@ namespace srm
             RoadMapParams params_;
             double range_{0.0};
             double effectiveRange_{0.0};
+            double bridgeRadius_{0.0};
+            double reconnectRadius_{0.0};
             unsigned int raysPerScan_{36};
             unsigned int queryConnections_{5};
             bool growGiven_{false};
@@ -194,7 +211,6 @@ namespace srm
             // Goal states not connected to the road map yet.
             std::vector<ompl::base::State *> pendingGoals_;
             std::size_t lastConnected_{0};
-            mutable std::vector<std::size_t> component_;
             // Vertices in the order they await a virtual scan; then uniform random choice.
             std::size_t nextScanVertex_{0};
 

@@ -889,3 +889,83 @@ TEST(RoadMap, LoadRejectsMalformedFiles)
     std::filesystem::remove(path);
     expectThrowContaining<srm::FileError>([&] { RoadMap::load(path); }, {path, "cannot open"});
 }
+
+namespace
+{
+    // A checker that blocks every segment crossing the vertical line x = 5 between y = 0 and y = 2 (a short wall).
+    bool crossesShortWall(const srm::Position &a, const srm::Position &b)
+    {
+        if ((a.x() - 5.0) * (b.x() - 5.0) >= 0.0)
+            return false;
+        const double t = (5.0 - a.x()) / (b.x() - a.x());
+        const double y = a.y() + t * (b.y() - a.y());
+        return y >= 0.0 && y <= 2.0;
+    }
+}  // namespace
+
+TEST(RoadMap, ReconnectionRejoinsATreeSplitByALazyDeletion)
+{
+    // A tree: a chain along y = 1 from x = 0 to 10 whose edge 4-6 crosses the wall, plus a chain along y = 3
+    // (above the wall's end) hanging from vertex 4 and ending near vertex 6's side.
+    srm::RoadMap rm;
+    std::vector<std::size_t> low;
+    for (int i = 0; i <= 10; i += 2)
+        low.push_back(rm.addVertex(srm::Position(i, 1.0)));
+    for (std::size_t i = 1; i < low.size(); ++i)
+        rm.addEdge(low[i - 1], low[i]);
+    const std::size_t up1 = rm.addVertex(srm::Position(4.5, 3.0));
+    const std::size_t up2 = rm.addVertex(srm::Position(5.5, 3.0));
+    rm.addEdge(low[2], up1);
+    rm.addEdge(up1, up2);
+    EXPECT_EQ(rm.componentCount(), 1u);
+    const srm::SegmentChecker check = [](const srm::Position &a, const srm::Position &b) {
+        return !crossesShortWall(a, b);
+    };
+
+    // Without reconnection (the paper's rule) the deletion of 4-6 splits the tree for good.
+    srm::RoadMap plain = rm;
+    EXPECT_FALSE(plain.findPath(low.front(), low.back(), check).has_value());
+    EXPECT_EQ(plain.componentCount(), 2u);
+
+    // With reconnection, the parts are joined by the shortest free segment near the deleted edge's ends.
+    rm.setReconnection(2.5);
+    const auto path = rm.findPath(low.front(), low.back(), check);
+    ASSERT_TRUE(path.has_value());
+    EXPECT_EQ(path->repairs, 1u);
+    EXPECT_EQ(path->reconnections, 1u);
+    EXPECT_EQ(rm.componentCount(), 1u);
+    for (std::size_t i = 1; i < path->vertices.size(); ++i)
+        EXPECT_TRUE(check(rm.vertex(path->vertices[i - 1]).position, rm.vertex(path->vertices[i]).position));
+    EXPECT_THROW(rm.setReconnection(-1.0), srm::InvalidArgument);
+}
+
+TEST(RoadMap, BridgingJoinsTwoTrees)
+{
+    // Two roots far apart; candidates between them connect by Alg. 1 to the nearest, and with bridging also to
+    // the other tree once it is within the bridge radius.
+    srm::RoadMapParams params;
+    params.minVertexDistance = 0.1;
+    const srm::SegmentChecker free = [](const srm::Position &, const srm::Position &) { return true; };
+    for (const double bridge : {0.0, 1.5})
+    {
+        params.bridgeRadius = bridge;
+        srm::RoadMap rm;
+        rm.addVertex(srm::Position(0.0, 0.0));
+        rm.addVertex(srm::Position(10.0, 0.0));
+        srm::GrowthStats stats;
+        for (int i = 1; i < 10; ++i)
+            rm.addCandidate(srm::Position(i, 0.0), free, params, &stats);
+        if (bridge == 0.0)
+        {
+            EXPECT_EQ(rm.componentCount(), 2u) << "Alg. 1 alone never joins two roots";
+            EXPECT_EQ(stats.bridges, 0u);
+            EXPECT_EQ(rm.edgeCount(), rm.vertexCount() - 2);
+        }
+        else
+        {
+            EXPECT_EQ(rm.componentCount(), 1u);
+            EXPECT_GE(stats.bridges, 1u);
+            EXPECT_TRUE(rm.dijkstra(0, 1).has_value());
+        }
+    }
+}

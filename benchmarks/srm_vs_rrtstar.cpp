@@ -1,0 +1,282 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+// Side-by-side run of the paper's planner comparison (Sec. V, Table I): on snapshots of each test map, partly
+// explored along the fixed scripted tour (ScriptedTour + TourRecorder), SRM answers queries on the road map built
+// during that exploration, and RRT* plans the same queries on the same partial map (unknown cells free, the same
+// validity checker and motion validator, the same robot).
+//
+// Per query: SRM's query time (connect start and goal, A*, lazy edge checks) and RRT*'s time to its first solution,
+// measured alternately in one run; SRM's path length raw and after OMPL's PathSimplifier::simplifyMax(), and RRT*'s
+// length after a full 1 s run. Printed: medians and interquartile ranges over the queries, and the per-query ratios.
+//
+//   build/bin/srm_vs_rrtstar [--queries N] [--fraction F] [--seed S] [--maps map1,map2,...] [--bridge R] [--csv FILE]
+//
+// --bridge R: the road map's RoadMapParams::bridgeRadius during the exploration [m] (default 2; 0 = Alg. 1 exactly,
+// a tree that lazy deletions split for good).
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <ompl/util/Time.h>
+
+#include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/ScriptedTour.h"
+#include "srm/evaluation/Snapshot.h"
+#include "srm/evaluation/World.h"
+#include "srm/planners/GridSetup.h"
+#include "srm/planners/GridValidityChecker.h"
+#include "srm/planners/SRM.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+namespace ev = srm::evaluation;
+
+namespace
+{
+    struct Options
+    {
+        int queries{20};
+        double fraction{0.5};
+        unsigned int seed{1};
+        std::vector<std::string> maps{"map1", "map2", "map3", "map4"};
+        std::string csv;
+        double robotRadius{0.2};
+        double rrtTime{1.0};
+        double bridgeRadius{2.0};
+        double growthMargin{0.1};
+    };
+
+    struct Stats
+    {
+        double median, q1, q3;
+    };
+
+    Stats stats(std::vector<double> v)
+    {
+        if (v.empty())
+            return {0.0, 0.0, 0.0};
+        std::sort(v.begin(), v.end());
+        auto at = [&v](double q) {
+            const double pos = q * static_cast<double>(v.size() - 1);
+            const auto i = static_cast<std::size_t>(pos);
+            const double f = pos - static_cast<double>(i);
+            return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
+        };
+        return {at(0.5), at(0.25), at(0.75)};
+    }
+
+    double seconds(ompl::time::point start)
+    {
+        return ompl::time::seconds(ompl::time::now() - start);
+    }
+
+    int usage(const char *argv0)
+    {
+        std::fprintf(stderr, "usage: %s [--queries N] [--fraction F in (0,1]] [--seed S] [--maps a,b] [--bridge R] [--csv FILE]\n",
+                     argv0);
+        return 2;
+    }
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    Options opt;
+    for (int i = 1; i < argc; ++i)
+    {
+        const std::string a = argv[i];
+        if (i + 1 >= argc)
+            return usage(argv[0]);
+        const std::string v = argv[++i];
+        try
+        {
+            if (a == "--queries")
+                opt.queries = std::stoi(v);
+            else if (a == "--fraction")
+                opt.fraction = std::stod(v);
+            else if (a == "--seed")
+                opt.seed = static_cast<unsigned int>(std::stoul(v));
+            else if (a == "--bridge")
+                opt.bridgeRadius = std::stod(v);
+            else if (a == "--csv")
+                opt.csv = v;
+            else if (a == "--maps")
+            {
+                opt.maps.clear();
+                std::stringstream ss(v);
+                for (std::string m; std::getline(ss, m, ',');)
+                    opt.maps.push_back(m);
+            }
+            else
+                return usage(argv[0]);
+        }
+        catch (const std::exception &)
+        {
+            std::fprintf(stderr, "%s: bad value '%s' for %s\n", argv[0], v.c_str(), a.c_str());
+            return 2;
+        }
+    }
+    if (opt.queries < 1 || !(opt.fraction > 0.0 && opt.fraction <= 1.0))
+        return usage(argv[0]);
+
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    ompl::RNG::setSeed(opt.seed);
+    std::ofstream csv;
+    if (!opt.csv.empty())
+    {
+        csv.open(opt.csv + ".tmp");  // renamed when complete: no half-written file
+        if (!csv)
+        {
+            std::fprintf(stderr, "%s: cannot write %s\n", argv[0], opt.csv.c_str());
+            return 1;
+        }
+        csv << "map,query,srm_time_s,rrtstar_first_time_s,srm_length_raw,srm_length_shortcut,rrtstar_length_1s,"
+               "rrtstar_first_length,srm_repairs\n";
+    }
+
+    std::printf("SRM query vs RRT* first solution on partly explored snapshots (tour fraction %.2f, %d queries per "
+                "map, robot radius %.2f m, road-map bridge radius %.2f m)\n\n",
+                opt.fraction, opt.queries, opt.robotRadius, opt.bridgeRadius);
+    std::printf("%-5s %6s %8s | %12s %14s %10s | %10s %10s %11s %9s | %s\n", "map", "G |V|", "solved", "SRM [ms]",
+                "RRT* 1st [ms]", "ratio", "SRM raw", "SRM short", "RRT* 1s [m]", "len ratio", "repairs");
+    for (const auto &name : opt.maps)
+    {
+        const auto rendered = ev::renderEmbeddedMap(name, 0.05);
+        const ev::World world(rendered.map, rendered.labels, rendered.name, rendered.start);
+        const ev::ScriptedTour tour(world);
+        ev::TourRecorderOptions recorderOptions;
+        recorderOptions.roadMap.bridgeRadius = opt.bridgeRadius;
+        // The road map grows with a 0.1 m safety margin on the robot radius: range noise later thickens walls by
+        // about a cell, which would otherwise invalidate vertices placed at the end of beams.
+        recorderOptions.robotRadius = opt.robotRadius;
+        recorderOptions.growthMargin = opt.growthMargin;
+        ev::TourRecorder recorder(world, tour, recorderOptions);
+        recorder.runTo(opt.fraction);
+
+        auto ss = srm::planners::makeGridSetup(srm::planners::GridMap::view(recorder.grid(), recorder.field()),
+                                               opt.robotRadius);
+        const auto si = ss->getSpaceInformation();
+        const auto space = ss->getStateSpace();
+        auto srmPlanner = std::make_shared<srm::planners::SRM>(si);
+        srmPlanner->setRoadMap(recorder.roadMap());
+        auto rrt = std::make_shared<og::RRTstar>(si);
+        og::PathSimplifier simplifier(si);
+        auto firstObjective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+        auto fullObjective = std::make_shared<ob::PathLengthOptimizationObjective>(si);  // threshold 0: never met
+        ss->setOptimizationObjective(fullObjective);
+
+        // Queries: pairs of road-map vertices that are valid states, at least 3 m apart (as exploration targets).
+        const auto &rm = recorder.roadMap();
+        ompl::RNG rng(opt.seed * 7919u + 13u);
+        std::vector<double> tSrm, tRrt, ratio, lenRaw, lenShort, lenRrt, lenRatio;
+        std::size_t repairs = 0;
+        int solved = 0, attempts = 0;
+        while (static_cast<int>(tSrm.size()) < opt.queries && attempts < 50 * opt.queries)
+        {
+            ++attempts;
+            const auto a = rm.vertex(static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(rm.vertexCount()) - 1))).position;
+            const auto b = rm.vertex(static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(rm.vertexCount()) - 1))).position;
+            if ((a - b).norm() < 3.0)
+                continue;
+            auto start = srm::planners::toState(space, a), goal = srm::planners::toState(space, b);
+            if (!si->isValid(start.get()) || !si->isValid(goal.get()))
+                continue;
+            ss->setStartAndGoalStates(start, goal);
+
+            // SRM on the exploration's road map (clear() restores it, so every query starts from the same graph).
+            ss->setPlanner(srmPlanner);
+            srmPlanner->clear();
+            ss->getProblemDefinition()->clearSolutionPaths();
+            ss->setup();  // setPlanner() un-configures the setup: configure outside the timing, for both planners
+            auto t0 = ompl::time::now();
+            // SimpleSetup::solve(double) evaluates its time limit in a thread for limits >= 1 s, which costs about a
+            // millisecond to start and join: give both planners the same thread-free condition.
+            const auto srmStatus = ss->solve(ob::timedPlannerTerminationCondition(1.0));
+            const double srmTime = seconds(t0);
+            if (srmStatus != ob::PlannerStatus::EXACT_SOLUTION)
+            {
+                std::fprintf(stderr, "%s: SRM found no path from (%.2f, %.2f) to (%.2f, %.2f): %s\n", name.c_str(),
+                             a.x(), a.y(), b.x(), b.y(), srmStatus.asString().c_str());
+                continue;
+            }
+            og::PathGeometric srmPath = ss->getSolutionPath();
+            repairs += srmPlanner->getRepairCount();
+            const double raw = srmPath.length();
+            simplifier.simplifyMax(srmPath);
+
+            // RRT*: time to its first exact solution, then the length after a full run.
+            ss->setPlanner(rrt);
+            rrt->clear();
+            const auto pdef = ss->getProblemDefinition();
+            pdef->clearSolutionPaths();  // SimpleSetup::solve() keeps earlier solutions
+            // Time to the first solution: RRT* stops as soon as its best cost satisfies the objective's threshold,
+            // so an infinite threshold stops it at its first solution.
+            firstObjective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+            pdef->setOptimizationObjective(firstObjective);
+            ss->setup();
+            t0 = ompl::time::now();
+            const auto firstStatus = ss->solve(ob::timedPlannerTerminationCondition(opt.rrtTime));
+            const double rrtFirst = seconds(t0);
+            pdef->setOptimizationObjective(fullObjective);
+            if (firstStatus != ob::PlannerStatus::EXACT_SOLUTION)
+            {
+                std::fprintf(stderr, "%s: RRT* found no path within %.1f s\n", name.c_str(), opt.rrtTime);
+                continue;
+            }
+            const double rrtFirstLength = ss->getSolutionPath().length();
+            rrt->clear();
+            pdef->clearSolutionPaths();
+            ss->solve(ob::timedPlannerTerminationCondition(opt.rrtTime));
+            if (!ss->haveExactSolutionPath())
+                continue;
+            const double rrtLength = ss->getSolutionPath().length();
+
+            ++solved;
+            tSrm.push_back(srmTime * 1e3);
+            tRrt.push_back(rrtFirst * 1e3);
+            ratio.push_back(rrtFirst / srmTime);
+            lenRaw.push_back(raw);
+            lenShort.push_back(srmPath.length());
+            lenRrt.push_back(rrtLength);
+            lenRatio.push_back(srmPath.length() / rrtLength);
+            if (csv)
+                csv << name << ',' << tSrm.size() << ',' << srmTime << ',' << rrtFirst << ',' << raw << ','
+                    << srmPath.length() << ',' << rrtLength << ',' << rrtFirstLength << ','
+                    << srmPlanner->getRepairCount() << '\n';
+        }
+        const auto s1 = stats(tSrm), s2 = stats(tRrt), s3 = stats(ratio), s4 = stats(lenRaw), s5 = stats(lenShort),
+                   s6 = stats(lenRrt), s7 = stats(lenRatio);
+        std::printf("%-5s %6zu %4d/%-3d | %5.2f [%4.2f,%4.2f] %6.1f [%5.1f,%5.1f] %5.0fx [%3.0f,%3.0f] | %5.1f %10.1f %11.1f "
+                    "%5.3f [%4.3f,%4.3f] | %zu\n",
+                    name.c_str(), rm.vertexCount(), solved, static_cast<int>(tSrm.size()), s1.median, s1.q1, s1.q3,
+                    s2.median, s2.q1, s2.q3, s3.median, s3.q1, s3.q3, s4.median, s5.median, s6.median, s7.median, s7.q1,
+                    s7.q3, repairs);
+    }
+    if (csv)
+    {
+        csv.close();
+        if (std::rename((opt.csv + ".tmp").c_str(), opt.csv.c_str()) != 0)
+        {
+            std::fprintf(stderr, "%s: cannot rename to %s\n", argv[0], opt.csv.c_str());
+            return 1;
+        }
+    }
+    std::printf("\nmedians [first quartile, third quartile]; 'ratio' is RRT* first-solution time / SRM query time per "
+                "query; 'len ratio' is SRM after shortcutting / RRT* after %.1f s\n",
+                opt.rrtTime);
+    return 0;
+}

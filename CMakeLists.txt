@@ -33,17 +33,22 @@ find_package(Boost 1.74 REQUIRED COMPONENTS serialization filesystem system prog
 find_package(CLI11 REQUIRED)
 find_package(fcl REQUIRED)
 find_package(octomap REQUIRED)
+find_package(NLopt REQUIRED)
 include(SrmOmpl)  # srm::ompl imported target (Debian's OMPL exports none)
 
 add_subdirectory(srm)
 add_subdirectory(planners)
+add_subdirectory(optimization)
 add_subdirectory(evaluation)
 add_subdirectory(apps/srm)
+if(SRM_BUILD_PYTHON)
+    add_subdirectory(python)
+endif()
 
 # Umbrella target: everything a user links.
 add_library(srm INTERFACE)
 add_library(srm::srm ALIAS srm)
-target_link_libraries(srm INTERFACE srm_core srm_planners srm_evaluation)
+target_link_libraries(srm INTERFACE srm_core srm_planners srm_optimization srm_evaluation)
 
 if(SRM_BUILD_TESTS)
     enable_testing()

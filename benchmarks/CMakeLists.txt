@@ -17,6 +17,12 @@ target_link_libraries(srm_vs_rrtstar PRIVATE srm_planners srm_evaluation)
 srm_set_warnings(srm_vs_rrtstar)
 set_target_properties(srm_vs_rrtstar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
+# Frontier detection along the scripted tour (the paper's Fig. 6): SRM with / without pruning vs WFD and naive.
+add_executable(bench_frontiers bench_frontiers.cpp)
+target_link_libraries(bench_frontiers PRIVATE srm_evaluation)
+srm_set_warnings(bench_frontiers)
+set_target_properties(bench_frontiers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 # Smoke runs, so that the benchmark programs keep working (ctest -L benchmark-smoke; timings here mean nothing).
 if(SRM_BUILD_TESTS)
     add_test(NAME smoke_bench_occupancy_grid COMMAND bench_occupancy_grid --benchmark_min_time=0.001)
@@ -27,4 +33,7 @@ if(SRM_BUILD_TESTS)
     set_tests_properties(smoke_srm_vs_rrtstar_bad_option PROPERTIES WILL_FAIL TRUE)
     set_tests_properties(smoke_bench_occupancy_grid smoke_bench_roadmap smoke_srm_vs_rrtstar
         smoke_srm_vs_rrtstar_bad_option PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
+    add_test(NAME smoke_bench_frontiers COMMAND bench_frontiers --maps map1 --stride 50 --csv
+        ${CMAKE_CURRENT_BINARY_DIR}/smoke_frontiers.csv)
+    set_tests_properties(smoke_bench_frontiers PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
 endif()

@@ -2,7 +2,7 @@
 # srm::core and srm::evaluation.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/srm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS srm srm_core srm_planners srm_evaluation EXPORT srmTargets
+install(TARGETS srm srm_core srm_planners srm_optimization srm_evaluation EXPORT srmTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

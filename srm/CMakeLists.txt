@@ -6,6 +6,7 @@ add_library(srm_core
     MapIO.cpp
     LabelMap.cpp
     RoadMap.cpp
+    FrontierDetector.cpp
 )
 add_library(srm::core ALIAS srm_core)
 set_target_properties(srm_core PROPERTIES EXPORT_NAME core OUTPUT_NAME srm_core)

@@ -122,6 +122,7 @@ namespace srm
         if (update == nullptr)
             return;
         ++update->stateChanges;
+        update->changedCells.push_back(static_cast<std::uint32_t>(i));
         if ((newState == CellState::Occupied) != (oldState == CellState::Occupied))
         {
             const Index c = geometry_.fromLinear(i);

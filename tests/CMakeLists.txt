@@ -32,11 +32,18 @@ srm_add_test(test_LabelMap unit/core/test_LabelMap.cpp srm_core)
 srm_add_test(test_RealMaps unit/core/test_RealMaps.cpp srm_core)
 
 srm_add_test(test_RoadMap unit/core/test_RoadMap.cpp srm_core)
+srm_add_test(test_FrontierDetector unit/core/test_FrontierDetector.cpp srm_core)
 
 # planners
 srm_add_test(test_GridValidityChecker unit/planners/test_GridValidityChecker.cpp srm_planners)
 srm_add_test(test_FootprintValidityChecker unit/planners/test_FootprintValidityChecker.cpp srm_planners)
 srm_add_test(test_GridSetup unit/planners/test_GridSetup.cpp srm_planners)
+
+# optimization
+srm_add_test(test_PathReward unit/optimization/test_PathReward.cpp srm_optimization srm_evaluation)
+srm_add_test(test_InformationObjective unit/optimization/test_InformationObjective.cpp srm_optimization srm_evaluation)
+srm_add_test(test_CEMPathOptimizer unit/optimization/test_CEMPathOptimizer.cpp srm_optimization srm_evaluation)
+srm_add_test(test_NLoptPathOptimizer unit/optimization/test_NLoptPathOptimizer.cpp srm_optimization srm_evaluation)
 
 # integration: planners on the embedded test maps
 srm_add_integration_test(test_SRMPlanner integration/test_SRMPlanner.cpp srm_planners srm_evaluation)
@@ -49,6 +56,7 @@ srm_add_test(test_EmbeddedMaps unit/evaluation/test_EmbeddedMaps.cpp srm_evaluat
 srm_add_test(test_ScriptedTour unit/evaluation/test_ScriptedTour.cpp srm_evaluation)
 srm_add_test(test_Snapshot unit/evaluation/test_Snapshot.cpp srm_evaluation)
 srm_add_integration_test(test_RoadMapOnTour integration/test_RoadMapOnTour.cpp srm_evaluation srm_planners)
+srm_add_integration_test(test_FrontierOnTour integration/test_FrontierOnTour.cpp srm_evaluation)
 
 # command-line program: exit codes and output
 add_test(NAME cli_maps COMMAND srm_cli maps)

@@ -70,6 +70,9 @@ namespace srm
         std::size_t cellsUpdated{0};
         /** \brief Cells whose discrete state (free / occupied / unknown) changed. */
         std::size_t stateChanges{0};
+        /** \brief Linear indices of the cells whose discrete state changed, in update order (for frontier
+            detectors that re-check only what changed). */
+        std::vector<std::uint32_t> changedCells;
         /** \brief Cells whose obstacle flag (state == Occupied) flipped, for the distance field. */
         std::size_t obstacleChanges{0};
         /** \brief Bounding box of the cells whose obstacle flag flipped (valid when obstacleChanges > 0). */

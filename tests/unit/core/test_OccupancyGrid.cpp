@@ -123,6 +123,10 @@ TEST(OccupancyGrid, BeamClearsCellsAndMarksItsEnd)
     EXPECT_EQ(update.obstacleChanges, 1u);
     EXPECT_TRUE((update.obstacleMin == Index(40, y)).all());
     EXPECT_TRUE((update.obstacleMax == Index(40, y)).all());
+    EXPECT_EQ(update.stateChanges, 21u);
+    ASSERT_EQ(update.changedCells.size(), 21u);
+    for (const auto i : update.changedCells)
+        EXPECT_NE(grid.state(grid.geometry().fromLinear(i)), CellState::Unknown);
 }
 
 TEST(OccupancyGrid, BeamWithoutReturnMarksNoObstacle)

@@ -1,0 +1,370 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+// Frontier detection along the scripted tour of the embedded test maps (the paper's Fig. 6): per-call time and cells
+// visited of
+//   srm-trackgrid  SRM with pruning, ReopenPolicy::TrackGrid (the default: exact, re-opens on map changes)
+//   srm-never      SRM with pruning, ReopenPolicy::Never (the paper's rule: a closed vertex stays closed)
+//   srm-unpruned   SRM checking every vertex at every call
+//   wfd            the wavefront frontier detector (Keidar & Kaminka), from the robot's pose
+//   naive          a scan of every cell
+// measured in one run, at the same map state: the tour is replayed (TourRecorder, 0.05 m) and at every k-th scan
+// (--stride) each detector is called once. Each pruned variant keeps its own copy of the road map: at each sample the
+// copy is refreshed from the recorder's road map (vertex ids are stable) and the open flags of the vertices it had are
+// carried over, so pruning accumulates along the tour as in an exploration. Timing: wall clock around detect() only.
+//
+// Output: a table per map, a summary (ratio of the pruned SRM time to the faster baseline, min(wfd, naive), at the
+// start, middle and end of the tour: median over 5 neighbouring samples), an optional CSV (--csv, written to
+// FILE.tmp and renamed) and an optional PNG of a snapshot of map3 at 50 % of its tour (--snapshot-png).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ompl/util/Console.h>
+
+#include "srm/FrontierDetector.h"
+#include "srm/OccupancyGrid.h"
+#include "srm/RoadMap.h"
+#include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/Render.h"
+#include "srm/evaluation/ScriptedTour.h"
+#include "srm/evaluation/Snapshot.h"
+#include "srm/evaluation/World.h"
+
+namespace ev = srm::evaluation;
+
+namespace
+{
+    constexpr double resolution = 0.05;
+    constexpr double robotSpeed = 0.5;  // [m/s], turns distance along the tour into tour time
+
+    struct Options
+    {
+        std::vector<std::string> maps{"map1", "map2", "map3", "map4"};
+        long stride{10};
+        unsigned long seed{1};
+        std::string csv;
+        std::string snapshotPng;
+    };
+
+    int usage(const char *argv0, const std::string &why)
+    {
+        std::fprintf(stderr, "%s: %s\nusage: %s [--maps map1,map2,...] [--stride K >= 1] [--seed S] [--csv FILE] "
+                             "[--snapshot-png FILE]\n",
+                     argv0, why.c_str(), argv0);
+        return 2;
+    }
+
+    struct Variant
+    {
+        std::string name;
+        std::unique_ptr<srm::FrontierDetector> detector;
+        bool ownRoadMap{false};  // pruned: keeps its own copy with its open flags
+        srm::RoadMap roadMap;
+    };
+
+    std::vector<Variant> makeVariants()
+    {
+        std::vector<Variant> v;
+        srm::FrontierOptions track;  // defaults: pruning, TrackGrid
+        srm::FrontierOptions never;
+        never.reopen = srm::ReopenPolicy::Never;
+        v.push_back({"srm-trackgrid", srm::createFrontierDetector(srm::FrontierMethod::Srm, track), true, {}});
+        v.push_back({"srm-never", srm::createFrontierDetector(srm::FrontierMethod::Srm, never), true, {}});
+        v.push_back({"srm-unpruned", srm::createFrontierDetector(srm::FrontierMethod::SrmUnpruned, track), false, {}});
+        v.push_back({"wfd", srm::createFrontierDetector(srm::FrontierMethod::Wavefront, track), false, {}});
+        v.push_back({"naive", srm::createFrontierDetector(srm::FrontierMethod::Naive, track), false, {}});
+        return v;
+    }
+
+    /** \a copy becomes \a truth, keeping its own open flags for the vertices it already had. */
+    void refresh(srm::RoadMap &copy, const srm::RoadMap &truth)
+    {
+        std::vector<char> open(copy.vertexCount());
+        for (std::size_t v = 0; v < open.size(); ++v)
+            open[v] = copy.vertex(v).open ? 1 : 0;
+        copy = truth;
+        for (std::size_t v = 0; v < open.size() && v < copy.vertexCount(); ++v)
+            copy.vertex(v).open = open[v] != 0;
+    }
+
+    double median(std::vector<double> x)
+    {
+        if (x.empty())
+            return std::nan("");
+        std::sort(x.begin(), x.end());
+        const std::size_t n = x.size();
+        return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+    }
+
+    /** Distinct colour number \a k (golden-ratio hues, saturated, not too light). */
+    ev::Rgb clusterColor(std::size_t k)
+    {
+        const double h = std::fmod(0.1 + 0.61803398875 * static_cast<double>(k), 1.0) * 6.0;
+        const double s = 0.9, v = 0.85;
+        const int i = static_cast<int>(h);
+        const double f = h - i;
+        const double p = v * (1 - s), q = v * (1 - s * f), u = v * (1 - s * (1 - f));
+        double r = v, g = u, b = p;
+        switch (i % 6)
+        {
+            case 0: r = v; g = u; b = p; break;
+            case 1: r = q; g = v; b = p; break;
+            case 2: r = p; g = v; b = u; break;
+            case 3: r = p; g = q; b = v; break;
+            case 4: r = u; g = p; b = v; break;
+            default: r = v; g = p; b = q; break;
+        }
+        const auto c = [](double x) { return static_cast<std::uint8_t>(std::lround(255.0 * x)); };
+        return {c(r), c(g), c(b)};
+    }
+
+    int writeSnapshotPng(const std::string &path, unsigned long seed)
+    {
+        const auto rendered = ev::renderEmbeddedMap("map3", resolution);
+        const ev::World world(rendered.map, rendered.labels, rendered.name, rendered.start);
+        const ev::ScriptedTour tour(world);
+        ev::TourRecorderOptions ro;
+        ro.seed = static_cast<std::uint_fast32_t>(seed);
+        ev::TourRecorder recorder(world, tour, ro);
+        recorder.runTo(0.5);
+        srm::RoadMap rm = recorder.roadMap();
+        auto det = srm::createFrontierDetector(srm::FrontierMethod::Srm);
+        // With TrackGrid the open flags after a call are exact whatever came before (a vertex is open exactly when
+        // its rays reach a reported cluster), so one call shows what pruning along the tour would have left.
+        const srm::FrontierResult res = det->detect(recorder.grid(), rm, recorder.pose().position());
+
+        const auto &grid = recorder.grid();
+        const auto &g = grid.geometry();
+        ev::MapCanvas canvas(g, 3, ev::colors::UNKNOWN);
+        for (int y = 0; y < g.height; ++y)
+            for (int x = 0; x < g.width; ++x)
+            {
+                const srm::Index c(x, y);
+                const auto s = grid.state(c);
+                if (s == srm::CellState::Free)
+                    canvas.setCell(c, ev::colors::FREE);
+                else if (s == srm::CellState::Occupied)
+                    canvas.setCell(c, ev::colors::WALL);
+            }
+        for (const auto &[u, v] : rm.edges())
+            canvas.drawLine(rm.vertex(u).position, rm.vertex(v).position, {70, 110, 200}, 1.0);
+        // Clusters drawn thick (discs of 0.1 m on their cells) so that one-cell-wide frontiers stand out.
+        for (std::size_t k = 0; k < res.clusters.size(); ++k)
+            for (const auto &c : res.clusters[k].cells)
+                canvas.drawDisc(g.cellCenter(c), 0.1, clusterColor(k));
+        std::size_t open = 0;
+        for (std::size_t v = 0; v < rm.vertexCount(); ++v)
+        {
+            const bool o = rm.vertex(v).open;
+            open += o ? 1 : 0;
+            canvas.drawDisc(rm.vertex(v).position, 0.09, o ? ev::Rgb{0, 170, 0} : ev::Rgb{210, 0, 0});
+        }
+        canvas.drawDisc(recorder.pose().position(), 0.2, {0, 0, 255});
+        canvas.save(path);
+        std::printf("snapshot: map3 at 50 %% (%zu scans): %zu vertices, %zu open (green), %zu closed (red), %zu "
+                    "clusters (%zu cells) -> %s\n",
+                    recorder.stepsDone(), rm.vertexCount(), open, rm.vertexCount() - open, res.clusters.size(),
+                    res.cellCount(), path.c_str());
+        return 0;
+    }
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    Options opt;
+    for (int i = 1; i < argc; ++i)
+    {
+        const std::string a = argv[i];
+        if (a != "--maps" && a != "--stride" && a != "--seed" && a != "--csv" && a != "--snapshot-png")
+            return usage(argv[0], "unknown option '" + a + "'");
+        if (i + 1 >= argc)
+            return usage(argv[0], "missing value for " + a);
+        const std::string v = argv[++i];
+        try
+        {
+            std::size_t used = 0;
+            if (a == "--stride")
+            {
+                opt.stride = std::stol(v, &used);
+                if (used != v.size() || opt.stride < 1)
+                    return usage(argv[0], "bad value '" + v + "' for --stride");
+            }
+            else if (a == "--seed")
+            {
+                if (!v.empty() && v[0] == '-')
+                    return usage(argv[0], "bad value '" + v + "' for --seed");
+                opt.seed = std::stoul(v, &used);
+                if (used != v.size())
+                    return usage(argv[0], "bad value '" + v + "' for --seed");
+            }
+            else if (a == "--csv")
+                opt.csv = v;
+            else if (a == "--snapshot-png")
+                opt.snapshotPng = v;
+            else
+            {
+                opt.maps.clear();
+                std::stringstream ss(v);
+                for (std::string m; std::getline(ss, m, ',');)
+                {
+                    if (!ev::isEmbeddedMap(m))
+                        return usage(argv[0], "unknown map '" + m + "'");
+                    opt.maps.push_back(m);
+                }
+                if (opt.maps.empty())
+                    return usage(argv[0], "empty --maps");
+            }
+        }
+        catch (const std::exception &)
+        {
+            return usage(argv[0], "bad value '" + v + "' for " + a);
+        }
+    }
+
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    std::ofstream csv;
+    if (!opt.csv.empty())
+    {
+        csv.open(opt.csv + ".tmp");
+        if (!csv)
+        {
+            std::fprintf(stderr, "%s: cannot write %s.tmp\n", argv[0], opt.csv.c_str());
+            return 1;
+        }
+        csv << "map,step,tour_time_s,vertices,detector,time_ms,cells_visited,frontier_cells,clusters,"
+               "vertices_checked\n";
+    }
+
+    std::printf("Frontier detection along the scripted tour (0.05 m, stride %ld scans, seed %lu, default options: "
+                "scope 8 m, min cluster 10 cells)\n",
+                opt.stride, opt.seed);
+    std::vector<std::string> summary;
+    for (const auto &name : opt.maps)
+    {
+        const auto rendered = ev::renderEmbeddedMap(name, resolution);
+        const ev::World world(rendered.map, rendered.labels, rendered.name, rendered.start);
+        const ev::ScriptedTour tour(world);
+        ev::TourRecorderOptions ro;
+        ro.seed = static_cast<std::uint_fast32_t>(opt.seed);
+        ev::TourRecorder recorder(world, tour, ro);
+        auto variants = makeVariants();
+        const std::size_t nv = variants.size();
+        const auto &poses = tour.poses();
+
+        std::vector<std::vector<double>> times(nv);  // per variant, per sample [ms]
+        std::vector<double> tourTimes;
+        std::vector<std::size_t> vertexCounts;
+        std::vector<std::size_t> lastCells(nv), lastChecked(nv), lastClusters(nv);
+        double distance = 0.0;
+        std::printf("\n%s: %zu poses, tour %.1f m\n", name.c_str(), poses.size(), tour.length());
+        std::printf("%6s %7s %5s | %-13s %-13s %-13s %-13s %-13s (time per call [ms])\n", "step", "t [s]", "|V|",
+                    "srm-trackgrid", "srm-never", "srm-unpruned", "wfd", "naive");
+        while (recorder.step())
+        {
+            const std::size_t s = recorder.stepsDone() - 1;  // pose index just scanned
+            if (s > 0)
+                distance += std::hypot(poses[s].x - poses[s - 1].x, poses[s].y - poses[s - 1].y);
+            if (s % static_cast<std::size_t>(opt.stride) != 0 && !recorder.done())
+                continue;
+            const double tourTime = distance / robotSpeed;
+            const srm::RoadMap &truth = recorder.roadMap();
+            srm::RoadMap scratch = truth;
+            const srm::Position robot = recorder.pose().position();
+            tourTimes.push_back(tourTime);
+            vertexCounts.push_back(truth.vertexCount());
+            for (std::size_t k = 0; k < nv; ++k)
+            {
+                auto &var = variants[k];
+                if (var.ownRoadMap)
+                    refresh(var.roadMap, truth);
+                srm::RoadMap &rm = var.ownRoadMap ? var.roadMap : scratch;
+                const auto t0 = std::chrono::steady_clock::now();
+                const srm::FrontierResult r = var.detector->detect(recorder.grid(), rm, robot);
+                const double ms =
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+                times[k].push_back(ms);
+                lastCells[k] = r.stats.cellsVisited;
+                lastChecked[k] = r.stats.verticesChecked;
+                lastClusters[k] = r.clusters.size();
+                if (csv)
+                    csv << name << ',' << s << ',' << tourTime << ',' << truth.vertexCount() << ',' << var.name << ','
+                        << ms << ',' << r.stats.cellsVisited << ',' << r.cellCount() << ',' << r.clusters.size() << ','
+                        << r.stats.verticesChecked << '\n';
+            }
+            const std::size_t n = tourTimes.size();
+            if ((n - 1) % 10 == 0 || recorder.done())
+                std::printf("%6zu %7.1f %5zu | %-13.3f %-13.3f %-13.3f %-13.3f %-13.3f checked %zu/%zu/%zu, cells "
+                            "visited %zu/%zu/%zu/%zu/%zu\n",
+                            s, tourTime, truth.vertexCount(), times[0].back(), times[1].back(), times[2].back(),
+                            times[3].back(), times[4].back(), lastChecked[0], lastChecked[1], lastChecked[2],
+                            lastCells[0], lastCells[1], lastCells[2], lastCells[3], lastCells[4]);
+        }
+
+        // Summary: median over 5 neighbouring samples at the start, middle and end.
+        const std::size_t n = tourTimes.size();
+        const std::size_t w = std::min<std::size_t>(5, n);
+        const std::size_t starts[3] = {0, n / 2 >= w / 2 ? std::min(n - w, n / 2 - w / 2) : 0, n - w};
+        const char *labels[3] = {"start", "middle", "end"};
+        char line[512];
+        std::snprintf(line, sizeof line, "%s (%zu samples, %zu vertices at the end):", name.c_str(), n,
+                      vertexCounts.empty() ? 0 : vertexCounts.back());
+        summary.emplace_back(line);
+        for (int p = 0; p < 3; ++p)
+        {
+            std::vector<double> rTrack, rNever, rUnpruned, rTrackWfd, med[5];
+            for (std::size_t i = starts[p]; i < starts[p] + w; ++i)
+            {
+                const double base = std::min(times[3][i], times[4][i]);
+                rTrack.push_back(times[0][i] / base);
+                rNever.push_back(times[1][i] / base);
+                rUnpruned.push_back(times[2][i] / base);
+                rTrackWfd.push_back(times[0][i] / times[3][i]);
+                for (std::size_t k = 0; k < nv; ++k)
+                    med[k].push_back(times[k][i]);
+            }
+            std::snprintf(line, sizeof line,
+                          "  %-6s t=%6.0f s |V|=%4zu  median ms: trackgrid %.3f never %.3f unpruned %.3f wfd %.3f "
+                          "naive %.3f | ratio to min(wfd,naive): trackgrid %.3f never %.3f unpruned %.3f | "
+                          "trackgrid/wfd %.3f",
+                          labels[p], tourTimes[starts[p] + w / 2], vertexCounts[starts[p] + w / 2], median(med[0]),
+                          median(med[1]), median(med[2]), median(med[3]), median(med[4]), median(rTrack),
+                          median(rNever), median(rUnpruned), median(rTrackWfd));
+            summary.emplace_back(line);
+        }
+        double worst[5] = {0, 0, 0, 0, 0};
+        for (std::size_t k = 0; k < nv; ++k)
+            worst[k] = *std::max_element(times[k].begin(), times[k].end());
+        std::snprintf(line, sizeof line,
+                      "  max ms per call: trackgrid %.3f never %.3f unpruned %.3f wfd %.3f naive %.3f", worst[0],
+                      worst[1], worst[2], worst[3], worst[4]);
+        summary.emplace_back(line);
+    }
+
+    std::printf("\nSummary (ratio = detector time / min(wfd, naive) time, median over 5 neighbouring samples; < 1: "
+                "SRM faster)\n");
+    for (const auto &l : summary)
+        std::printf("%s\n", l.c_str());
+
+    if (csv)
+    {
+        csv.close();
+        if (!csv || std::rename((opt.csv + ".tmp").c_str(), opt.csv.c_str()) != 0)
+        {
+            std::fprintf(stderr, "%s: cannot write %s\n", argv[0], opt.csv.c_str());
+            return 1;
+        }
+        std::printf("CSV: %s\n", opt.csv.c_str());
+    }
+    if (!opt.snapshotPng.empty())
+        return writeSnapshotPng(opt.snapshotPng, opt.seed);
+    return 0;
+}

@@ -1,0 +1,297 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+#include "srm/optimization/CEMPathOptimizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <ompl/util/Time.h>
+
+#include "srm/Exceptions.h"
+#include "srm/planners/GridSetup.h"
+
+namespace srm
+{
+    namespace optimization
+    {
+        namespace magic
+        {
+            /** \brief Factor applied to every covariance after an iteration without an accepted candidate: the mean
+                is the last feasible region, so sample closer to it. */
+            constexpr double kCovarianceShrink = 0.25;
+            /** \brief Smallest |reward| used as the scale of a relative improvement [bits]. */
+            constexpr double kRewardScale = 1e-12;
+        }  // namespace magic
+
+        namespace
+        {
+            std::string str(double v)
+            {
+                std::ostringstream s;
+                s << v;
+                return s.str();
+            }
+
+            void require(bool ok, const std::string &what, double value, const char *range)
+            {
+                if (!ok)
+                    throw InvalidArgument(what + " = " + str(value) + " must be " + range);
+            }
+
+            /** \brief \a c with every eigenvalue raised to at least \a floor. */
+            Eigen::Matrix2d floorCovariance(const Eigen::Matrix2d &c, double floor)
+            {
+                const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (c + c.transpose()));
+                const Eigen::Vector2d v = es.eigenvalues().cwiseMax(floor);
+                return es.eigenvectors() * v.asDiagonal() * es.eigenvectors().transpose();
+            }
+
+            /** \brief Largest standard deviation of a component [m]. */
+            double largestStdDev(const Eigen::Matrix2d &c)
+            {
+                const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(c, Eigen::EigenvaluesOnly);
+                return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+            }
+
+            void countRejection(PathOptimizationResult &r, PathViolation v)
+            {
+                ++r.samplesRejected;
+                switch (v)
+                {
+                    case PathViolation::Length:
+                        ++r.rejectedLength;
+                        break;
+                    case PathViolation::Turning:
+                        ++r.rejectedTurning;
+                        break;
+                    case PathViolation::State:
+                        ++r.rejectedState;
+                        break;
+                    case PathViolation::Motion:
+                        ++r.rejectedMotion;
+                        break;
+                    case PathViolation::None:
+                        break;
+                }
+            }
+        }  // namespace
+
+        void CEMOptions::validate() const
+        {
+            require(samplesPerIteration >= 2, "CEMOptions: samplesPerIteration", samplesPerIteration, ">= 2");
+            require(maxDrawsFactor >= 1, "CEMOptions: maxDrawsFactor", maxDrawsFactor, ">= 1");
+            require(eliteFraction > 0.0 && eliteFraction <= 1.0, "CEMOptions: eliteFraction", eliteFraction,
+                    "in (0, 1]");
+            require(smoothing > 0.0 && smoothing <= 1.0, "CEMOptions: smoothing", smoothing, "in (0, 1]");
+            require(iterations >= 1, "CEMOptions: iterations", iterations, ">= 1");
+            require(varianceFloor > 0.0 && std::isfinite(varianceFloor), "CEMOptions: varianceFloor [m^2]",
+                    varianceFloor, "> 0, finite");
+            require(initialStdDev > 0.0 && std::isfinite(initialStdDev), "CEMOptions: initialStdDev [m]", initialStdDev,
+                    "> 0, finite");
+            require(convergenceStdDev >= 0.0 && std::isfinite(convergenceStdDev), "CEMOptions: convergenceStdDev [m]",
+                    convergenceStdDev, ">= 0, finite");
+            require(stallIterations >= 1, "CEMOptions: stallIterations", stallIterations, ">= 1");
+            require(convergenceTolerance >= 0.0 && std::isfinite(convergenceTolerance),
+                    "CEMOptions: convergenceTolerance", convergenceTolerance, ">= 0, finite");
+            require(maxTurningAngle >= 0.0 && maxTurningAngle <= M_PI, "CEMOptions: maxTurningAngle [rad]",
+                    maxTurningAngle, "in [0, pi]");
+            require(maxSegmentLength >= 0.0 && std::isfinite(maxSegmentLength), "CEMOptions: maxSegmentLength [m]",
+                    maxSegmentLength, ">= 0, finite");
+        }
+
+        CEMPathOptimizer::CEMPathOptimizer(ompl::base::SpaceInformationPtr si, PathRewardConstPtr reward,
+                                           const CEMOptions &options)
+          : si_(std::move(si)), reward_(std::move(reward)), options_(options)
+        {
+            if (!si_)
+                throw InvalidArgument("CEMPathOptimizer: the space information is null");
+            if (!reward_)
+                throw InvalidArgument("CEMPathOptimizer: the reward is null");
+            options_.validate();
+            planners::planarSpaceType(*si_->getStateSpace());
+        }
+
+        void CEMPathOptimizer::setOptions(const CEMOptions &options)
+        {
+            options.validate();
+            options_ = options;
+        }
+
+        PathOptimizationResult CEMPathOptimizer::optimize(ompl::geometric::PathGeometric &path, double maxTime)
+        {
+            return optimize(path, ompl::base::timedPlannerTerminationCondition(maxTime));
+        }
+
+        PathOptimizationResult CEMPathOptimizer::optimize(ompl::geometric::PathGeometric &path,
+                                                          const ompl::base::PlannerTerminationCondition &ptc)
+        {
+            const ompl::time::point start = ompl::time::now();
+            if (path.getStateCount() < 2)
+                throw InvalidArgument("CEMPathOptimizer::optimize: the path has " +
+                                      std::to_string(path.getStateCount()) + " states, at least 2 are needed");
+            PathOptimizationResult r;
+            r.input = reward_->evaluate(path, Evaluation::Exact);
+            r.output = r.input;
+            r.lengthBound = r.input.length;
+
+            const ompl::geometric::PathGeometric work = subdividePath(path, options_.maxSegmentLength);
+            const PathConstraints constraints(si_, work, options_.maxTurningAngle, r.lengthBound);
+            const std::vector<Position> &base = constraints.inputPositions();
+            const std::size_t n = base.size();
+            if (n < 3)
+            {
+                // No interior via-point: nothing to vary.
+                r.converged = true;
+                r.time = ompl::time::seconds(ompl::time::now() - start);
+                return r;
+            }
+            const std::size_t m = n - 2;
+
+            ompl::RNG rng(options_.seed);
+            std::vector<Position> mean(base.begin() + 1, base.end() - 1);
+            const double v0 = options_.initialStdDev * options_.initialStdDev;
+            std::vector<Eigen::Matrix2d> cov(m,
+                                             floorCovariance(v0 * Eigen::Matrix2d::Identity(), options_.varianceFloor));
+            std::vector<Eigen::Matrix2d> chol(m);
+
+            std::vector<Position> best = base;
+            double bestReward = r.input.reward;
+            bool better = false;
+            unsigned int stall = 0;
+
+            const unsigned int samples = options_.samplesPerIteration;
+            const std::size_t maxDraws = static_cast<std::size_t>(samples) * options_.maxDrawsFactor;
+            std::vector<std::vector<Position>> candidates(samples, base);
+            std::vector<double> rewards(samples, 0.0);
+            std::vector<std::size_t> order;
+            std::vector<Position> z = base;
+
+            for (unsigned int it = 0; it < options_.iterations; ++it)
+            {
+                if (ptc())
+                {
+                    r.terminated = true;
+                    break;
+                }
+                for (std::size_t i = 0; i < m; ++i)
+                    chol[i] = Eigen::LLT<Eigen::Matrix2d>(cov[i]).matrixL();
+
+                std::size_t accepted = 0, draws = 0;
+                while (accepted < samples && draws < maxDraws)
+                {
+                    if (ptc())
+                    {
+                        r.terminated = true;
+                        break;
+                    }
+                    ++draws;
+                    for (std::size_t i = 0; i < m; ++i)
+                    {
+                        const double u0 = rng.gaussian01();
+                        const double u1 = rng.gaussian01();
+                        z[i + 1] = mean[i] + chol[i] * Eigen::Vector2d(u0, u1);
+                    }
+                    const PathViolation v = constraints.check(z);
+                    if (v != PathViolation::None)
+                    {
+                        countRejection(r, v);
+                        continue;
+                    }
+                    ++r.samplesAccepted;
+                    candidates[accepted] = z;
+                    rewards[accepted] = reward_->evaluate(z, options_.evaluation).reward;
+                    if (options_.observer)
+                        options_.observer(z, rewards[accepted]);
+                    ++accepted;
+                }
+                if (r.terminated && accepted == 0)
+                    break;
+                ++r.iterations;
+
+                if (accepted == 0)
+                {
+                    for (std::size_t i = 0; i < m; ++i)
+                        cov[i] = floorCovariance(magic::kCovarianceShrink * cov[i], options_.varianceFloor);
+                    r.bestRewardPerIteration.push_back(bestReward);
+                    continue;
+                }
+
+                order.resize(accepted);
+                std::iota(order.begin(), order.end(), std::size_t{0});
+                std::stable_sort(order.begin(), order.end(),
+                                 [&](std::size_t a, std::size_t b) { return rewards[a] < rewards[b]; });
+                const auto quantile =
+                    static_cast<std::size_t>(std::ceil(options_.eliteFraction * static_cast<double>(accepted) - 1e-9));
+                const std::size_t elites = std::min(accepted, std::max<std::size_t>(quantile, 2));
+
+                // Refit every component to the elites (maximum likelihood), then smooth and floor.
+                const double alpha = options_.smoothing;
+                for (std::size_t i = 0; i < m; ++i)
+                {
+                    Position mu = Position::Zero();
+                    for (std::size_t e = 0; e < elites; ++e)
+                        mu += candidates[order[e]][i + 1];
+                    mu /= static_cast<double>(elites);
+                    Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
+                    for (std::size_t e = 0; e < elites; ++e)
+                    {
+                        const Position d = candidates[order[e]][i + 1] - mu;
+                        s += d * d.transpose();
+                    }
+                    s /= static_cast<double>(elites);
+                    mean[i] = alpha * mu + (1.0 - alpha) * mean[i];
+                    cov[i] = floorCovariance(alpha * s + (1.0 - alpha) * cov[i], options_.varianceFloor);
+                }
+
+                // The iteration's best, judged exactly.
+                const std::vector<Position> &top = candidates[order.front()];
+                const double exact = options_.evaluation == Evaluation::Exact
+                                         ? rewards[order.front()]
+                                         : reward_->evaluate(top, Evaluation::Exact).reward;
+                double improvement = 0.0;
+                if (exact < bestReward)
+                {
+                    improvement = (bestReward - exact) / std::max(std::abs(bestReward), magic::kRewardScale);
+                    bestReward = exact;
+                    best = top;
+                    better = true;
+                }
+                r.bestRewardPerIteration.push_back(bestReward);
+
+                double spread = 0.0;
+                for (std::size_t i = 0; i < m; ++i)
+                    spread = std::max(spread, largestStdDev(cov[i]));
+                stall = improvement > options_.convergenceTolerance ? 0 : stall + 1;
+                if (spread < options_.convergenceStdDev || stall >= options_.stallIterations)
+                {
+                    r.converged = true;
+                    break;
+                }
+                if (r.terminated)
+                    break;
+            }
+
+            if (better)
+            {
+                path = constraints.toPath(best);
+                r.improved = true;
+                r.output = reward_->evaluate(path, Evaluation::Exact);
+            }
+            r.time = ompl::time::seconds(ompl::time::now() - start);
+            OMPL_DEBUG("CEMPathOptimizer: %u iterations, %zu accepted, %zu rejected, reward %g -> %g in %g s",
+                       r.iterations, r.samplesAccepted, r.samplesRejected, r.input.reward, r.output.reward, r.time);
+            return r;
+        }
+    }  // namespace optimization
+}  // namespace srm

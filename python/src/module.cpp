@@ -1,0 +1,12 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+// The compiled module _srm; the Pythonic API is the pure-Python package `srm` on top of it.
+#include "common.h"
+
+PYBIND11_MODULE(_srm, m)
+{
+    m.doc() = "SRM toolkit bindings (internal; use the `srm` package)";
+    srm::python::initCore(m);
+    srm::python::initEvaluation(m);
+}

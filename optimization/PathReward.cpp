@@ -23,6 +23,7 @@ namespace srm
         {
             /** \brief Side of a block of the fast evaluation [cells]: 8 x 8 cells, one 64-bit mask. */
             constexpr int kBlockCells = 8;
+            static_assert(kBlockCells * kBlockCells == 64, "a block's mask is one std::uint64_t (see maskGain())");
             /** \brief Segments shorter than this have no direction [m]. */
             constexpr double kDegenerateLength = 1e-9;
             /** \brief Arc-length slack of the scan schedule [m]: a scan this close to the end is the end scan. */

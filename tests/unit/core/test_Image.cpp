@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "TestUtils.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,51 +19,15 @@
 namespace fs = std::filesystem;
 using srm::Image8;
 
+using srm::test::readBytes;
+using srm::test::TempDir;
+using srm::test::writeBytes;
+
 namespace
 {
     /** A fresh folder under the system's temp directory, removed with everything in it. */
-    class TempDir
-    {
-    public:
-        TempDir()
-        {
-            std::random_device rd;
-            path_ = fs::temp_directory_path() / ("srm_test_Image_" + std::to_string(::getpid()) + "_" +
-                                                 std::to_string(rd()) + std::to_string(rd()));
-            fs::create_directories(path_);
-        }
-        ~TempDir()
-        {
-            std::error_code ec;
-            fs::remove_all(path_, ec);
-        }
-        TempDir(const TempDir &) = delete;
-        TempDir &operator=(const TempDir &) = delete;
 
-        std::string file(const std::string &name) const
-        {
-            return (path_ / name).string();
-        }
-        const fs::path &path() const
-        {
-            return path_;
-        }
 
-    private:
-        fs::path path_;
-    };
-
-    void writeBytes(const std::string &path, const std::string &bytes)
-    {
-        std::ofstream out(path, std::ios::binary);
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    }
-
-    std::string readBytes(const std::string &path)
-    {
-        std::ifstream in(path, std::ios::binary);
-        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
 
     struct Caught
     {

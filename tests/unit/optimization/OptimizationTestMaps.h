@@ -29,7 +29,7 @@ using srm::Position;
 using srm::planners::GridMap;
 using namespace srm::optimization;
 
-namespace
+namespace srm_test_fixtures
 {
 #ifdef NDEBUG
     /** \brief Release builds run the full workloads; Debug and sanitizer builds (tens of times slower) smaller ones
@@ -152,6 +152,7 @@ namespace
             grid.integrateScan(laser.scan(world, Pose2D{x, 4.65, 0.0}));
         return grid;
     }
-}  // namespace
+}  // namespace srm_test_fixtures
+using namespace srm_test_fixtures;
 
 #endif

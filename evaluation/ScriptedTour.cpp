@@ -4,6 +4,8 @@
 
 #include "srm/evaluation/ScriptedTour.h"
 
+#include "srm/RayTracing.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -108,31 +110,6 @@ namespace srm::evaluation
             std::vector<std::uint8_t> fits_;
         };
 
-        /** True when the segment a-b meets the closed box [lo, hi] (Liang-Barsky clipping). */
-        bool segmentMeetsBox(const Position &a, const Position &b, const Position &lo, const Position &hi)
-        {
-            double t0 = 0.0, t1 = 1.0;
-            const Position d = b - a;
-            for (int axis = 0; axis < 2; ++axis)
-            {
-                if (d[axis] == 0.0)
-                {
-                    if (a[axis] < lo[axis] || a[axis] > hi[axis])
-                        return false;
-                    continue;
-                }
-                double ta = (lo[axis] - a[axis]) / d[axis];
-                double tb = (hi[axis] - a[axis]) / d[axis];
-                if (ta > tb)
-                    std::swap(ta, tb);
-                t0 = std::max(t0, ta);
-                t1 = std::min(t1, tb);
-                if (t0 > t1)
-                    return false;
-            }
-            return true;
-        }
-
         double pointBoxDistanceSquared(const Position &p, const Position &lo, const Position &hi)
         {
             const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
@@ -170,7 +147,7 @@ namespace srm::evaluation
                         continue;
                     const Position blo(g.origin.x() + x * res, g.origin.y() + y * res);
                     const Position bhi = blo + Position(res, res);
-                    if (segmentMeetsBox(a, b, blo, bhi))
+                    if (double t0 = 0.0, t1 = 0.0; clipSegmentToBox(a, b, blo, bhi, t0, t1))
                         return false;
                     // Disjoint convex sets: the nearest pair involves a vertex of one of them.
                     double d2 = std::min(pointBoxDistanceSquared(a, blo, bhi), pointBoxDistanceSquared(b, blo, bhi));

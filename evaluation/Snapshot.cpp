@@ -4,6 +4,8 @@
 
 #include "srm/evaluation/Snapshot.h"
 
+#include "srm/detail/YamlText.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -54,30 +56,6 @@ namespace srm::evaluation
             char buf[64];
             const auto result = std::to_chars(buf, buf + sizeof buf, v);
             return std::string(buf, result.ptr);
-        }
-
-        /** A YAML double-quoted scalar holding \a s. */
-        std::string quoteYaml(const std::string &s)
-        {
-            std::string out = "\"";
-            for (const char c : s)
-            {
-                const auto u = static_cast<unsigned char>(c);
-                if (c == '"' || c == '\\')
-                {
-                    out += '\\';
-                    out += c;
-                }
-                else if (u < 0x20 || u == 0x7f)
-                {
-                    char buf[8];
-                    std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(u));
-                    out += buf;
-                }
-                else
-                    out += c;
-            }
-            return out + "\"";
         }
 
         std::string poseYaml(const Pose2D &p)
@@ -281,7 +259,7 @@ namespace srm::evaluation
             yaml += "# SRM exploration snapshot: the partial map, the road map and the robot's pose.\n";
             yaml += "format: " + std::string(magic::formatName) + "\n";
             yaml += "version: " + std::to_string(magic::formatVersion) + "\n";
-            yaml += "map_name: " + quoteYaml(snapshot.mapName) + "\n";
+            yaml += "map_name: " + srm::detail::quoteYaml(snapshot.mapName) + "\n";
             yaml += "tour_fraction: " + formatDouble(snapshot.tourFraction) + "\n";
             yaml += "steps_done: " + std::to_string(snapshot.stepsDone) + "\n";
             yaml += "pose: " + poseYaml(snapshot.pose) + "\n";

@@ -3,6 +3,7 @@
  *********************************************************************/
 
 #include "srm/MapIO.h"
+#include "srm/detail/YamlText.h"
 
 #include <algorithm>
 #include <charconv>
@@ -91,29 +92,6 @@ namespace srm
             return out.str();
         }
 
-        /** A YAML double-quoted scalar holding \a s. */
-        std::string quoteYaml(const std::string &s)
-        {
-            std::string out = "\"";
-            for (const char c : s)
-            {
-                const auto u = static_cast<unsigned char>(c);
-                if (c == '"' || c == '\\')
-                {
-                    out += '\\';
-                    out += c;
-                }
-                else if (u < 0x20 || u == 0x7f)
-                {
-                    char buf[8];
-                    std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(u));
-                    out += buf;
-                }
-                else
-                    out += c;
-            }
-            return out + "\"";
-        }
 
         YAML::Node loadYamlMapping(const std::string &file)
         {
@@ -377,7 +355,7 @@ namespace srm
 
         std::string placementYaml(const fs::path &image, const GridGeometry &g)
         {
-            return "image: " + quoteYaml(image.filename().string()) + "\nresolution: " + formatDouble(g.resolution) +
+            return "image: " + detail::quoteYaml(image.filename().string()) + "\nresolution: " + formatDouble(g.resolution) +
                    "\norigin: [" + formatDouble(g.origin.x()) + ", " + formatDouble(g.origin.y()) + ", 0.0]\n";
         }
     }  // namespace
@@ -588,8 +566,31 @@ namespace srm
 
         std::string yaml = placementYaml(imagePath, g) + "regions:" + (regions.empty() ? " []\n" : "\n");
         for (const RegionInfo &r : regions)
-            yaml += "  - {id: " + std::to_string(r.id) + ", name: " + quoteYaml(r.name) +
+            yaml += "  - {id: " + std::to_string(r.id) + ", name: " + detail::quoteYaml(r.name) +
                     ", type: " + toString(r.type) + "}\n";
         writeFileAtomically(yamlPath, yaml);
+    }
+
+    std::string detail::quoteYaml(const std::string &s)
+    {
+        std::string out = "\"";
+        for (const char c : s)
+        {
+            const auto u = static_cast<unsigned char>(c);
+            if (c == '"' || c == '\\')
+            {
+                out += '\\';
+                out += c;
+            }
+            else if (u < 0x20 || u == 0x7f)
+            {
+                char buf[8];
+                std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(u));
+                out += buf;
+            }
+            else
+                out += c;
+        }
+        return out + "\"";
     }
 }  // namespace srm

@@ -14,15 +14,14 @@
 
 namespace srm
 {
-    /** \brief Clip the segment a -> b to the grid's rectangle (Liang-Barsky).
+    /** \brief Clip the segment a -> b to the closed box [lo, hi] (Liang-Barsky).
         \param[out] t0,t1 parameters of the clipped part on [0, 1] (point = a + t (b - a))
-        \return false when the segment misses the grid. */
-    inline bool clipSegmentToGrid(const GridGeometry &g, const Position &a, const Position &b, double &t0, double &t1)
+        \return false when the segment misses the box. */
+    inline bool clipSegmentToBox(const Position &a, const Position &b, const Position &lo, const Position &hi,
+                                 double &t0, double &t1)
     {
         t0 = 0.0;
         t1 = 1.0;
-        const Position lo = g.origin;
-        const Position hi = g.maxCorner();
         const Position d = b - a;
         for (int k = 0; k < 2; ++k)
         {
@@ -42,6 +41,14 @@ namespace srm
                 return false;
         }
         return true;
+    }
+
+    /** \brief Clip the segment a -> b to the grid's rectangle (clipSegmentToBox()).
+        \param[out] t0,t1 parameters of the clipped part on [0, 1] (point = a + t (b - a))
+        \return false when the segment misses the grid. */
+    inline bool clipSegmentToGrid(const GridGeometry &g, const Position &a, const Position &b, double &t0, double &t1)
+    {
+        return clipSegmentToBox(a, b, g.origin, g.maxCorner(), t0, t1);
     }
 
     /** \brief Visit every cell that the segment a -> b crosses, in order, by the grid traversal of

@@ -111,6 +111,45 @@ void srm::planners::SRM::setup()
         scratchA_ = si_->allocState();
     if (scratchB_ == nullptr)
         scratchB_ = si_->allocState();
+    applyObjective();
+}
+
+void srm::planners::SRM::applyObjective()
+{
+    // Edge costs are the objective's motion costs between the vertex states, for the edges of a given road map
+    // as for those the planner adds (growth, query connections, reconnection after lazy deletions).
+    if (!opt_ || euclideanHeuristic_)
+    {
+        roadMap_.setEdgeCost({});
+        return;
+    }
+    // The function is copied with the road map (getRoadMap()), so it owns what it uses rather than pointing here.
+    const ob::SpaceInformationPtr si = si_;
+    const ob::OptimizationObjectivePtr opt = opt_;
+    const bool se2 = se2_;
+    auto deleter = [si](ob::State *st) { si->freeState(st); };
+    std::shared_ptr<ob::State> a(si->allocState(), deleter), b(si->allocState(), deleter);
+    auto write = [si, se2](ob::State *st, const Position &p)
+    {
+        if (se2)
+        {
+            st->as<ob::SE2StateSpace::StateType>()->setXY(p.x(), p.y());
+            st->as<ob::SE2StateSpace::StateType>()->setYaw(0.0);
+            return;
+        }
+        auto *r = st->as<ob::RealVectorStateSpace::StateType>();
+        r->values[0] = p.x();
+        r->values[1] = p.y();
+        for (unsigned int i = 2; i < si->getStateDimension(); ++i)
+            r->values[i] = 0.0;
+    };
+    roadMap_.setEdgeCost(
+        [opt, a, b, write](const Position &p, const Position &q)
+        {
+            write(a.get(), p);
+            write(b.get(), q);
+            return opt->motionCost(a.get(), b.get()).value();
+        });
 }
 
 void srm::planners::SRM::freeQueryStates()
@@ -131,6 +170,8 @@ void srm::planners::SRM::clear()
     startVertices_.clear();
     goalVertices_.clear();
     roadMap_ = given_ ? *given_ : RoadMap();
+    if (isSetup())
+        applyObjective();
     nextScanVertex_ = 0;
     repairs_ = 0;
     virtualScans_ = 0;

@@ -249,6 +249,8 @@ namespace srm
         /** \brief Reconnection after lazy deletions (setReconnection()); 0 = off. */
         double reconnectRadius{0.0};
         std::size_t reconnectAttempts{20};
+        /** \brief Default cost of new edges (setEdgeCost()); empty = the length. */
+        RoadMap::EdgeCostFunction edgeCost;
 
         std::size_t findComponent(std::size_t v) const
         {
@@ -344,6 +346,17 @@ namespace srm
             return found.second ? &graph[found.first] : nullptr;
         }
 
+        double defaultCost(std::size_t u, std::size_t v, double length) const
+        {
+            if (!edgeCost)
+                return length;
+            const double c = edgeCost(position(u), position(v));
+            if (!(c >= 0.0) || !std::isfinite(c))
+                throw InvalidArgument("RoadMap: the edge cost function gave " + numberString(c) + " for edge " +
+                                      std::to_string(u) + "-" + std::to_string(v) + " (must be finite and >= 0)");
+            return c;
+        }
+
         void addEdge(std::size_t u, std::size_t v, EdgeValidity validity, std::optional<double> cost)
         {
             checkVertex(u);
@@ -355,7 +368,7 @@ namespace srm
                                       " must be finite and >= 0, got " + numberString(*cost));
             RoadMapEdge attributes;
             attributes.length = (position(u) - position(v)).norm();
-            attributes.cost = cost ? *cost : attributes.length;
+            attributes.cost = cost ? *cost : defaultCost(u, v, attributes.length);
             attributes.validity = validity;
             if (RoadMapEdge *existing = findEdge(u, v))
             {
@@ -871,6 +884,22 @@ namespace srm
         std::reverse(result.vertices.begin(), result.vertices.end());
         result.cost = m.pathCost(result.vertices);
         return result;
+    }
+
+    void RoadMap::setEdgeCost(EdgeCostFunction cost)
+    {
+        Impl &m = impl();
+        m.edgeCost = std::move(cost);
+        for (const auto e : boost::make_iterator_range(boost::edges(m.graph)))
+        {
+            const std::size_t u = boost::source(e, m.graph), v = boost::target(e, m.graph);
+            m.graph[e].cost = m.defaultCost(u, v, m.graph[e].length);
+        }
+    }
+
+    bool RoadMap::hasEdgeCost() const
+    {
+        return static_cast<bool>(impl().edgeCost);
     }
 
     void RoadMap::setReconnection(double radius, std::size_t attempts)

@@ -166,7 +166,7 @@ namespace srm
             \throw InvalidArgument when \a p is not finite. */
         std::size_t addVertex(const Position &p);
         /** \brief Add (or update) the undirected edge u-v; its length is the distance of the vertices, its cost
-            defaults to that length.
+            defaults to that length (or to the edge cost function's value, setEdgeCost()).
             \throw InvalidArgument when u or v is not a vertex, u == v, or \a cost is negative or not finite. */
         void addEdge(std::size_t u, std::size_t v, EdgeValidity validity = EdgeValidity::Unchecked,
                      std::optional<double> cost = std::nullopt);
@@ -269,6 +269,18 @@ namespace srm
             checks, made with findPath()'s checker; the new edge is Valid). 0 turns it off (the paper's rule).
             The setting is part of the road map (copied with it, not saved). \throw InvalidArgument for a bad radius. */
         void setReconnection(double radius, std::size_t attempts = 20);
+
+        /** \brief Cost of the edge between two vertex positions (finite, >= 0). */
+        using EdgeCostFunction = std::function<double(const Position &, const Position &)>;
+        /** \brief Set the cost of every edge to \a cost of its end positions, and use \a cost for every edge added
+            later without an explicit cost (by addEdge(), grow(), addCandidate() and reconnection); an empty function
+            returns to lengths. This is how a planner makes the road map's searches follow an OMPL optimization
+            objective. The function is copied with the road map (a copy shares what it captures), not saved.
+            \throw InvalidArgument when \a cost gives a negative or non-finite value (the edges already updated keep
+            their new cost). */
+        void setEdgeCost(EdgeCostFunction cost);
+        /** \brief True when an edge cost function is set. */
+        bool hasEdgeCost() const;
         /** \brief The reconnection radius [m] (0 = off). */
         double reconnectionRadius() const;
 

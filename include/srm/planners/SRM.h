@@ -176,6 +176,8 @@ namespace srm
             Position positionOf(const ompl::base::State *state) const;
             /** \brief Write (x, y) into a state (yaw 0 for SE2). */
             void setPosition(ompl::base::State *state, const Position &p) const;
+            /** \brief Make the road map's edge costs the objective's motion costs (RoadMap::setEdgeCost()). */
+            void applyObjective();
             /** \brief The state of a vertex (its own copy for start and goal vertices). */
             const ompl::base::State *vertexState(std::size_t v) const;
             /** \brief Add a start or goal state, connected to its nearest valid vertices; with \a mustConnect, only

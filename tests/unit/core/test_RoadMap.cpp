@@ -939,6 +939,54 @@ TEST(RoadMap, ReconnectionRejoinsATreeSplitByALazyDeletion)
     EXPECT_THROW(rm.setReconnection(-1.0), srm::InvalidArgument);
 }
 
+TEST(RoadMap, EdgeCostFunctionSetsOldAndNewEdges)
+{
+    // Cost = length * (1 + y of the midpoint): paths low in y are cheaper than equally long ones higher up.
+    const srm::RoadMap::EdgeCostFunction cost = [](const srm::Position &a, const srm::Position &b) {
+        return (a - b).norm() * (1.0 + 0.5 * (a.y() + b.y()));
+    };
+    srm::RoadMap rm;
+    const std::size_t s = rm.addVertex(srm::Position(0.0, 0.0));
+    const std::size_t g = rm.addVertex(srm::Position(4.0, 0.0));
+    const std::size_t up = rm.addVertex(srm::Position(2.0, 2.0));
+    const std::size_t down = rm.addVertex(srm::Position(2.0, -0.5));
+    rm.addEdge(s, up);
+    rm.addEdge(up, g);
+    EXPECT_DOUBLE_EQ(rm.edge(s, up)->cost, rm.edge(s, up)->length);
+    rm.setEdgeCost(cost);
+    EXPECT_TRUE(rm.hasEdgeCost());
+    EXPECT_DOUBLE_EQ(rm.edge(s, up)->cost, std::sqrt(8.0) * 2.0);  // existing edges are updated
+    rm.addEdge(s, down);                                           // new ones use the function
+    rm.addEdge(down, g);
+    EXPECT_DOUBLE_EQ(rm.edge(s, down)->cost, std::sqrt(4.25) * 0.75);
+    rm.addEdge(up, g, srm::EdgeValidity::Unchecked, 0.5);  // an explicit cost wins
+    EXPECT_DOUBLE_EQ(rm.edge(up, g)->cost, 0.5);
+
+    const auto path = rm.dijkstra(s, g);
+    ASSERT_TRUE(path.has_value());
+    EXPECT_EQ(path->vertices, (std::vector<std::size_t>{s, down, g}));
+    const srm::SegmentChecker free = [](const srm::Position &, const srm::Position &) { return true; };
+    const auto astar = rm.findPath(s, g, free, {}, 0.0);
+    ASSERT_TRUE(astar.has_value());
+    EXPECT_DOUBLE_EQ(astar->cost, path->cost);
+
+    // Copies keep the function; an empty function returns to lengths; a bad value throws naming it.
+    srm::RoadMap copy = rm;
+    EXPECT_TRUE(copy.hasEdgeCost());
+    copy.setEdgeCost({});
+    EXPECT_FALSE(copy.hasEdgeCost());
+    EXPECT_DOUBLE_EQ(copy.edge(s, down)->cost, copy.edge(s, down)->length);
+    try
+    {
+        rm.setEdgeCost([](const srm::Position &, const srm::Position &) { return -1.0; });
+        FAIL() << "no exception";
+    }
+    catch (const srm::InvalidArgument &e)
+    {
+        EXPECT_NE(std::string(e.what()).find("-1"), std::string::npos) << e.what();
+    }
+}
+
 TEST(RoadMap, BridgingJoinsTwoTrees)
 {
     // Two roots far apart; candidates between them connect by Alg. 1 to the nearest, and with bridging also to

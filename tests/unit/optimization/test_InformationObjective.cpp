@@ -9,7 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -24,6 +26,7 @@
 
 #include "srm/Exceptions.h"
 #include "srm/OccupancyGrid.h"
+#include "srm/RoadMap.h"
 #include "srm/optimization/InformationObjective.h"
 #include "srm/optimization/PathReward.h"
 #include "srm/planners/GridSetup.h"
@@ -238,10 +241,28 @@ TEST(InformationObjective, PlannersUseIt)
     EXPECT_LE(cost, s.ss->getSolutionPath().length() * (1 + 1e-9));
 
     // SRM's graph search takes the motion costs as edge weights (they must be >= 0); of the two equally long
-    // routes it takes the informative one.
+    // routes it takes the informative one. It is given a road map with both routes (a 0.5 m lattice, symmetric about
+    // the line y = 2.75 through start and goal, 8-connected, edges unchecked: lazy validation removes those through
+    // the block), because a grown road map may hold only one of them when the first path is found.
+    srm::RoadMap lattice;
+    std::map<std::pair<int, int>, std::size_t> at;
+    for (int i = 1; i <= 23; ++i)
+        for (int j = -5; j <= 5; ++j)
+        {
+            const Position x(0.5 * i, 2.75 + 0.5 * j);
+            const auto cell = s.map.geometry().worldToCell(x);
+            if (cell && s.map.distance(*cell) > kRadius + 0.1)
+                at[{i, j}] = lattice.addVertex(x);
+        }
+    for (const auto &[ij, v] : at)
+        for (const auto &[di, dj] : {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}, std::pair{1, -1}})
+            if (const auto w = at.find({ij.first + di, ij.second + dj}); w != at.end())
+                lattice.addEdge(v, w->second);
+    auto srmPlanner = std::make_shared<srm::planners::SRM>(s.si());
+    srmPlanner->setRoadMap(lattice);
     s.ss->clear();
-    s.ss->setPlanner(std::make_shared<srm::planners::SRM>(s.si()));
-    ASSERT_TRUE(s.ss->solve(60.0));  // returns at its first path
+    s.ss->setPlanner(srmPlanner);
+    ASSERT_TRUE(s.ss->solve(60.0));
     EXPECT_TRUE(s.ss->haveExactSolutionPath());
     const og::PathGeometric &p = s.ss->getSolutionPath();
     EXPECT_EQ(s.invalidSamples(p), 0u);

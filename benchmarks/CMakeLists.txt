@@ -23,6 +23,12 @@ target_link_libraries(bench_frontiers PRIVATE srm_evaluation)
 srm_set_warnings(bench_frontiers)
 set_target_properties(bench_frontiers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
+# Informative path optimization side by side (the paper's Fig. 9): input, PathSimplifier, NLopt, CEM.
+add_executable(bench_path_optimization bench_path_optimization.cpp)
+target_link_libraries(bench_path_optimization PRIVATE srm_optimization srm_evaluation)
+srm_set_warnings(bench_path_optimization)
+set_target_properties(bench_path_optimization PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 # Smoke runs, so that the benchmark programs keep working (ctest -L benchmark-smoke; timings here mean nothing).
 if(SRM_BUILD_TESTS)
     add_test(NAME smoke_bench_occupancy_grid COMMAND bench_occupancy_grid --benchmark_min_time=0.001)
@@ -36,4 +42,10 @@ if(SRM_BUILD_TESTS)
     add_test(NAME smoke_bench_frontiers COMMAND bench_frontiers --maps map1 --stride 50 --csv
         ${CMAKE_CURRENT_BINARY_DIR}/smoke_frontiers.csv)
     set_tests_properties(smoke_bench_frontiers PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
+    add_test(NAME smoke_bench_path_optimization COMMAND bench_path_optimization --paths 2 --maps map1 --fractions 0.3
+        --cem-iterations 3 --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_path_optimization.csv)
+    add_test(NAME smoke_bench_path_optimization_bad_option COMMAND bench_path_optimization --lambda -1)
+    set_tests_properties(smoke_bench_path_optimization_bad_option PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_bench_path_optimization smoke_bench_path_optimization_bad_option PROPERTIES
+        LABELS benchmark-smoke TIMEOUT 300)
 endif()

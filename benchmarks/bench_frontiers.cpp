@@ -4,8 +4,11 @@
 
 // Frontier detection along the scripted tour of the embedded test maps (the paper's Fig. 6): per-call time and cells
 // visited of
-//   srm-trackgrid  SRM with pruning, ReopenPolicy::TrackGrid (the default: exact, re-opens on map changes)
-//   srm-never      SRM with pruning, ReopenPolicy::Never (the paper's rule: a closed vertex stays closed)
+//   srm            SRM with pruning, ReopenPolicy::TrackGrid (the default: exact, finds the changes by diffing the grid)
+//   srm-notified   SRM with pruning, ReopenPolicy::Notified, told every changed cell of every scan
+//                  (TourRecorder::lastUpdate().changedCells, one notifyChanged() per cell): exact as well
+//   srm-never      SRM with pruning, ReopenPolicy::Never (the paper's rule: a closed vertex stays closed, the open
+//                  ones are cast in full at every call)
 //   srm-unpruned   SRM checking every vertex at every call
 //   wfd            the wavefront frontier detector (Keidar & Kaminka), from the robot's pose
 //   naive          a scan of every cell
@@ -14,9 +17,9 @@
 // copy is refreshed from the recorder's road map (vertex ids are stable) and the open flags of the vertices it had are
 // carried over, so pruning accumulates along the tour as in an exploration. Timing: wall clock around detect() only.
 //
-// Output: a table per map, a summary (ratio of the pruned SRM time to the faster baseline, min(wfd, naive), at the
-// start, middle and end of the tour: median over 5 neighbouring samples), an optional CSV (--csv, written to
-// FILE.tmp and renamed) and an optional PNG of a snapshot of map3 at 50 % of its tour (--snapshot-png).
+// Output: a table per map, a summary (median time per call over 5 neighbouring samples at the start, middle and end
+// of the tour, and its ratio to the faster baseline, min(wfd, naive)), an optional CSV (--csv, written to FILE.tmp
+// and renamed) and an optional PNG of a snapshot of map3 at 50 % of its tour (--snapshot-png).
 
 #include <algorithm>
 #include <chrono>
@@ -77,7 +80,10 @@ namespace
         srm::FrontierOptions track;  // defaults: pruning, TrackGrid
         srm::FrontierOptions never;
         never.reopen = srm::ReopenPolicy::Never;
-        v.push_back({"srm-trackgrid", srm::createFrontierDetector(srm::FrontierMethod::Srm, track), true, {}});
+        srm::FrontierOptions notified;
+        notified.reopen = srm::ReopenPolicy::Notified;
+        v.push_back({"srm", srm::createFrontierDetector(srm::FrontierMethod::Srm, track), true, {}});
+        v.push_back({"srm-notified", srm::createFrontierDetector(srm::FrontierMethod::Srm, notified), true, {}});
         v.push_back({"srm-never", srm::createFrontierDetector(srm::FrontierMethod::Srm, never), true, {}});
         v.push_back({"srm-unpruned", srm::createFrontierDetector(srm::FrontierMethod::SrmUnpruned, track), false, {}});
         v.push_back({"wfd", srm::createFrontierDetector(srm::FrontierMethod::Wavefront, track), false, {}});
@@ -241,7 +247,7 @@ int main(int argc, char **argv)
             return 1;
         }
         csv << "map,step,tour_time_s,vertices,detector,time_ms,cells_visited,frontier_cells,clusters,"
-               "vertices_checked\n";
+               "vertices_checked,vertices_open,vertices_rechecked,vertices_reopened,vertices_closed,changed_cells\n";
     }
 
     std::printf("Frontier detection along the scripted tour (0.05 m, stride %ld scans, seed %lu, default options: "
@@ -258,18 +264,36 @@ int main(int argc, char **argv)
         ev::TourRecorder recorder(world, tour, ro);
         auto variants = makeVariants();
         const std::size_t nv = variants.size();
+        auto index = [&](const std::string &n)
+        {
+            for (std::size_t k = 0; k < nv; ++k)
+                if (variants[k].name == n)
+                    return k;
+            return nv;
+        };
+        const std::size_t iSrm = index("srm"), iNotified = index("srm-notified"), iWfd = index("wfd"),
+                          iNaive = index("naive");
         const auto &poses = tour.poses();
 
         std::vector<std::vector<double>> times(nv);  // per variant, per sample [ms]
         std::vector<double> tourTimes;
         std::vector<std::size_t> vertexCounts;
-        std::vector<std::size_t> lastCells(nv), lastChecked(nv), lastClusters(nv);
+        std::vector<srm::FrontierStats> last(nv);
+        std::vector<std::size_t> lastOpen(nv);
         double distance = 0.0;
         std::printf("\n%s: %zu poses, tour %.1f m\n", name.c_str(), poses.size(), tour.length());
-        std::printf("%6s %7s %5s | %-13s %-13s %-13s %-13s %-13s (time per call [ms])\n", "step", "t [s]", "|V|",
-                    "srm-trackgrid", "srm-never", "srm-unpruned", "wfd", "naive");
+        std::printf("%6s %7s %5s |", "step", "t [s]", "|V|");
+        for (const auto &var : variants)
+            std::printf(" %-12s", var.name.c_str());
+        std::printf(" (time per call [ms]); srm: checked/rechecked/open, cells visited\n");
         while (recorder.step())
         {
+            // Notified: every changed cell of every scan is reported.
+            for (const std::uint32_t i : recorder.lastUpdate().changedCells)
+            {
+                const srm::Index c = recorder.grid().geometry().fromLinear(i);
+                variants[iNotified].detector->notifyChanged(c, c);
+            }
             const std::size_t s = recorder.stepsDone() - 1;  // pose index just scanned
             if (s > 0)
                 distance += std::hypot(poses[s].x - poses[s - 1].x, poses[s].y - poses[s - 1].y);
@@ -277,36 +301,44 @@ int main(int argc, char **argv)
                 continue;
             const double tourTime = distance / robotSpeed;
             const srm::RoadMap &truth = recorder.roadMap();
-            srm::RoadMap scratch = truth;
             const srm::Position robot = recorder.pose().position();
             tourTimes.push_back(tourTime);
             vertexCounts.push_back(truth.vertexCount());
             for (std::size_t k = 0; k < nv; ++k)
             {
                 auto &var = variants[k];
+                srm::RoadMap scratch;
                 if (var.ownRoadMap)
                     refresh(var.roadMap, truth);
+                else
+                    scratch = truth;
                 srm::RoadMap &rm = var.ownRoadMap ? var.roadMap : scratch;
                 const auto t0 = std::chrono::steady_clock::now();
                 const srm::FrontierResult r = var.detector->detect(recorder.grid(), rm, robot);
                 const double ms =
                     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
                 times[k].push_back(ms);
-                lastCells[k] = r.stats.cellsVisited;
-                lastChecked[k] = r.stats.verticesChecked;
-                lastClusters[k] = r.clusters.size();
+                last[k] = r.stats;
+                std::size_t open = 0;
+                for (std::size_t v = 0; v < rm.vertexCount(); ++v)
+                    open += var.ownRoadMap && rm.vertex(v).open ? 1 : 0;
+                lastOpen[k] = open;
                 if (csv)
                     csv << name << ',' << s << ',' << tourTime << ',' << truth.vertexCount() << ',' << var.name << ','
                         << ms << ',' << r.stats.cellsVisited << ',' << r.cellCount() << ',' << r.clusters.size() << ','
-                        << r.stats.verticesChecked << '\n';
+                        << r.stats.verticesChecked << ',' << open << ',' << r.stats.verticesRechecked << ','
+                        << r.stats.verticesReopened << ',' << r.stats.verticesClosed << ',' << r.stats.changedCells
+                        << '\n';
             }
             const std::size_t n = tourTimes.size();
             if ((n - 1) % 10 == 0 || recorder.done())
-                std::printf("%6zu %7.1f %5zu | %-13.3f %-13.3f %-13.3f %-13.3f %-13.3f checked %zu/%zu/%zu, cells "
-                            "visited %zu/%zu/%zu/%zu/%zu\n",
-                            s, tourTime, truth.vertexCount(), times[0].back(), times[1].back(), times[2].back(),
-                            times[3].back(), times[4].back(), lastChecked[0], lastChecked[1], lastChecked[2],
-                            lastCells[0], lastCells[1], lastCells[2], lastCells[3], lastCells[4]);
+            {
+                std::printf("%6zu %7.1f %5zu |", s, tourTime, truth.vertexCount());
+                for (std::size_t k = 0; k < nv; ++k)
+                    std::printf(" %-12.3f", times[k].back());
+                std::printf(" %zu/%zu/%zu, %zu\n", last[iSrm].verticesChecked, last[iSrm].verticesRechecked,
+                            lastOpen[iSrm], last[iSrm].cellsVisited);
+            }
         }
 
         // Summary: median over 5 neighbouring samples at the start, middle and end.
@@ -314,43 +346,64 @@ int main(int argc, char **argv)
         const std::size_t w = std::min<std::size_t>(5, n);
         const std::size_t starts[3] = {0, n / 2 >= w / 2 ? std::min(n - w, n / 2 - w / 2) : 0, n - w};
         const char *labels[3] = {"start", "middle", "end"};
-        char line[512];
-        std::snprintf(line, sizeof line, "%s (%zu samples, %zu vertices at the end):", name.c_str(), n,
+        char line[1024];
+        std::snprintf(line, sizeof line, "%s (%zu samples, %zu vertices at the end)", name.c_str(), n,
                       vertexCounts.empty() ? 0 : vertexCounts.back());
         summary.emplace_back(line);
+        std::string head = "  median ms per call        |";
+        for (const auto &var : variants)
+            head += " " + std::string(12 - std::min<std::size_t>(12, var.name.size()), ' ') + var.name;
+        head += " | ratio to min(wfd,naive):";
+        for (const auto &var : variants)
+            if (var.name.rfind("srm", 0) == 0)
+                head += " " + var.name;
+        head += " | srm/wfd";
+        summary.push_back(head);
         for (int p = 0; p < 3; ++p)
         {
-            std::vector<double> rTrack, rNever, rUnpruned, rTrackWfd, med[5];
+            std::vector<std::vector<double>> med(nv), ratio(nv);
+            std::vector<double> toWfd;
             for (std::size_t i = starts[p]; i < starts[p] + w; ++i)
             {
-                const double base = std::min(times[3][i], times[4][i]);
-                rTrack.push_back(times[0][i] / base);
-                rNever.push_back(times[1][i] / base);
-                rUnpruned.push_back(times[2][i] / base);
-                rTrackWfd.push_back(times[0][i] / times[3][i]);
+                const double base = std::min(times[iWfd][i], times[iNaive][i]);
                 for (std::size_t k = 0; k < nv; ++k)
+                {
                     med[k].push_back(times[k][i]);
+                    ratio[k].push_back(times[k][i] / base);
+                }
+                toWfd.push_back(times[iSrm][i] / times[iWfd][i]);
             }
-            std::snprintf(line, sizeof line,
-                          "  %-6s t=%6.0f s |V|=%4zu  median ms: trackgrid %.3f never %.3f unpruned %.3f wfd %.3f "
-                          "naive %.3f | ratio to min(wfd,naive): trackgrid %.3f never %.3f unpruned %.3f | "
-                          "trackgrid/wfd %.3f",
-                          labels[p], tourTimes[starts[p] + w / 2], vertexCounts[starts[p] + w / 2], median(med[0]),
-                          median(med[1]), median(med[2]), median(med[3]), median(med[4]), median(rTrack),
-                          median(rNever), median(rUnpruned), median(rTrackWfd));
-            summary.emplace_back(line);
+            std::snprintf(line, sizeof line, "  %-6s t=%5.0f s |V|=%4zu |", labels[p], tourTimes[starts[p] + w / 2],
+                          vertexCounts[starts[p] + w / 2]);
+            std::string l = line;
+            for (std::size_t k = 0; k < nv; ++k)
+            {
+                std::snprintf(line, sizeof line, " %12.3f", median(med[k]));
+                l += line;
+            }
+            l += " |";
+            for (std::size_t k = 0; k < nv; ++k)
+                if (variants[k].name.rfind("srm", 0) == 0)
+                {
+                    std::snprintf(line, sizeof line, " %.3f", median(ratio[k]));
+                    l += line;
+                }
+            std::snprintf(line, sizeof line, " | %.3f", median(toWfd));
+            l += line;
+            summary.push_back(l);
         }
-        double worst[5] = {0, 0, 0, 0, 0};
+        std::string worst = "  max ms per call:";
         for (std::size_t k = 0; k < nv; ++k)
-            worst[k] = *std::max_element(times[k].begin(), times[k].end());
-        std::snprintf(line, sizeof line,
-                      "  max ms per call: trackgrid %.3f never %.3f unpruned %.3f wfd %.3f naive %.3f", worst[0],
-                      worst[1], worst[2], worst[3], worst[4]);
-        summary.emplace_back(line);
+        {
+            std::snprintf(line, sizeof line, " %s %.3f", variants[k].name.c_str(),
+                          *std::max_element(times[k].begin(), times[k].end()));
+            worst += line;
+        }
+        summary.push_back(worst);
     }
 
-    std::printf("\nSummary (ratio = detector time / min(wfd, naive) time, median over 5 neighbouring samples; < 1: "
-                "SRM faster)\n");
+    std::printf("\nSummary (median ms per call over 5 neighbouring samples; ratio = detector time / min(wfd, naive) "
+                "time, < 1: SRM faster)\n");
     for (const auto &l : summary)
         std::printf("%s\n", l.c_str());
 

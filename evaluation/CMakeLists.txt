@@ -14,8 +14,10 @@ add_library(srm_evaluation
     MapSpec.cpp
     EmbeddedMaps.cpp
     Render.cpp
+    Exploration.cpp
     ScriptedTour.cpp
     Snapshot.cpp
+    Oracle.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedMapData.cpp
 )
 add_library(srm::evaluation ALIAS srm_evaluation)
@@ -23,5 +25,5 @@ set_target_properties(srm_evaluation PROPERTIES EXPORT_NAME evaluation OUTPUT_NA
 target_include_directories(srm_evaluation PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(srm_evaluation PUBLIC srm_core srm::ompl PRIVATE yaml-cpp)
+target_link_libraries(srm_evaluation PUBLIC srm_core srm_planners srm_optimization srm::ompl PRIVATE yaml-cpp)
 srm_set_warnings(srm_evaluation)

@@ -486,6 +486,7 @@ namespace srm::evaluation
         RoadMap roadMap;
         SegmentChecker check;
         LaserScan lastScan;
+        ScanUpdate lastUpdate;
         GrowthStats totals;
         std::size_t steps{0};
     };
@@ -504,7 +505,8 @@ namespace srm::evaluation
         if (m.steps >= m.tour.poses().size())
             return false;
         m.lastScan = m.laser.scan(*m.world, m.tour.poses()[m.steps]);
-        const ScanUpdate update = m.grid.integrateScan(m.lastScan);
+        m.lastUpdate = m.grid.integrateScan(m.lastScan);
+        const ScanUpdate &update = m.lastUpdate;
         if (update.obstacleChanges > 0)
             m.field.update([&m](const Index &c) { return m.grid.state(c) == CellState::Occupied; }, update.obstacleMin,
                            update.obstacleMax);
@@ -582,6 +584,11 @@ namespace srm::evaluation
     const LaserScan &TourRecorder::lastScan() const
     {
         return impl_->lastScan;
+    }
+
+    const ScanUpdate &TourRecorder::lastUpdate() const
+    {
+        return impl_->lastUpdate;
     }
 
     const GrowthStats &TourRecorder::growthTotals() const

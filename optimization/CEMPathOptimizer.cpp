@@ -64,6 +64,42 @@ namespace srm
                 return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
             }
 
+            /** \brief The relaxed via-points (CEMOptions::relaxationSweeps): every interior point moves halfway to the
+                midpoint of its neighbours when the point and its two segments stay valid. */
+            std::vector<Position> relax(const ompl::base::SpaceInformationPtr &si, std::vector<Position> p,
+                                        unsigned int sweeps, const ompl::base::PlannerTerminationCondition &ptc)
+            {
+                const ompl::base::StateSpace &space = *si->getStateSpace();
+                ompl::base::State *a = si->allocState(), *q = si->allocState(), *b = si->allocState();
+                auto yawOf = [](const Position &from, const Position &to) {
+                    return std::atan2(to.y() - from.y(), to.x() - from.x());
+                };
+                for (unsigned int sweep = 0; sweep < sweeps && !ptc(); ++sweep)
+                {
+                    bool moved = false;
+                    for (std::size_t i = 1; i + 1 < p.size(); ++i)
+                    {
+                        const Position target = 0.5 * p[i] + 0.25 * (p[i - 1] + p[i + 1]);
+                        if ((target - p[i]).squaredNorm() < 1e-8)
+                            continue;
+                        planners::toState(space, p[i - 1], yawOf(p[i - 1], target), a);
+                        planners::toState(space, target, yawOf(target, p[i + 1]), q);
+                        planners::toState(space, p[i + 1], yawOf(target, p[i + 1]), b);
+                        if (si->satisfiesBounds(q) && si->isValid(q) && si->checkMotion(a, q) && si->checkMotion(q, b))
+                        {
+                            p[i] = target;
+                            moved = true;
+                        }
+                    }
+                    if (!moved)
+                        break;
+                }
+                si->freeState(a);
+                si->freeState(q);
+                si->freeState(b);
+                return p;
+            }
+
             void countRejection(PathOptimizationResult &r, PathViolation v)
             {
                 ++r.samplesRejected;
@@ -159,15 +195,27 @@ namespace srm
             const std::size_t m = n - 2;
 
             ompl::RNG rng(options_.seed);
-            std::vector<Position> mean(base.begin() + 1, base.end() - 1);
+            std::vector<Position> best = base;
+            double bestReward = r.input.reward;
+            bool better = false;
+            const std::vector<Position> start0 =
+                options_.relaxationSweeps > 0 ? relax(si_, base, options_.relaxationSweeps, ptc) : base;
+            if (options_.relaxationSweeps > 0 && constraints.check(start0) == PathViolation::None)
+            {
+                const double relaxed = reward_->evaluate(start0, Evaluation::Exact).reward;
+                if (relaxed < bestReward)
+                {
+                    bestReward = relaxed;
+                    best = start0;
+                    better = true;
+                }
+            }
+            std::vector<Position> mean(start0.begin() + 1, start0.end() - 1);
             const double v0 = options_.initialStdDev * options_.initialStdDev;
             std::vector<Eigen::Matrix2d> cov(m,
                                              floorCovariance(v0 * Eigen::Matrix2d::Identity(), options_.varianceFloor));
             std::vector<Eigen::Matrix2d> chol(m);
 
-            std::vector<Position> best = base;
-            double bestReward = r.input.reward;
-            bool better = false;
             unsigned int stall = 0;
 
             const unsigned int samples = options_.samplesPerIteration;

@@ -5,6 +5,7 @@ add_library(srm_planners
     FootprintValidityChecker.cpp
     GridSetup.cpp
     SRM.cpp
+    ExplorationStrategy.cpp
 )
 add_library(srm::planners ALIAS srm_planners)
 set_target_properties(srm_planners PROPERTIES EXPORT_NAME planners OUTPUT_NAME srm_planners)

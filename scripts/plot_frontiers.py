@@ -16,8 +16,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STYLE = {
-    "srm-trackgrid": ("SRM, pruning (TrackGrid)", "tab:green", "-"),
-    "srm-never": ("SRM, pruning (Never, paper's rule)", "tab:olive", "--"),
+    "srm": ("SRM, pruning (TrackGrid)", "tab:green", "-"),
+    "srm-notified": ("SRM, pruning (Notified by the scans)", "tab:cyan", "--"),
+    "srm-never": ("SRM, pruning (Never, paper's rule)", "tab:olive", ":"),
+    "srm-trackgrid": ("SRM, pruning (TrackGrid)", "tab:green", "-"),  # older CSVs
     "srm-unpruned": ("SRM, no pruning", "tab:red", "-"),
     "wfd": ("WFD", "tab:blue", "-"),
     "naive": ("naive scan", "tab:gray", ":"),
@@ -43,7 +45,7 @@ def main(argv):
         sys.stderr.write("%s: no rows in %s\n" % (argv[0], argv[1]))
         return 1
     maps = sorted(data)
-    fig, axes = plt.subplots(1, len(maps), figsize=(4.6 * len(maps), 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(maps), figsize=(max(6.4, 4.6 * len(maps)), 4.6), squeeze=False)
     for ax, name in zip(axes[0], maps):
         for det, (label, color, ls) in STYLE.items():
             if det in data[name]:
@@ -58,8 +60,8 @@ def main(argv):
         ax2.set_ylabel("road-map vertices (faint)", color="0.5")
         ax2.tick_params(axis="y", colors="0.5")
     axes[0][0].set_ylabel("detection time per call [ms]")
-    axes[0][0].legend(fontsize=8, loc="lower right")
-    fig.suptitle("Frontier detection along the scripted tour (0.05 m cells, 8 m scope)", fontsize=10)
+    axes[0][0].legend(fontsize=7, loc="upper left", framealpha=0.85)
+    fig.suptitle("Frontier detection along the scripted tour\n(0.05 m cells, 8 m scope, one call per bench_frontiers sample)", fontsize=10)
     fig.tight_layout()
     fig.savefig(argv[2], dpi=110)
     print("wrote", argv[2])

@@ -7,6 +7,7 @@ add_library(srm_core
     LabelMap.cpp
     RoadMap.cpp
     FrontierDetector.cpp
+    SemanticMap.cpp
 )
 add_library(srm::core ALIAS srm_core)
 set_target_properties(srm_core PROPERTIES EXPORT_NAME core OUTPUT_NAME srm_core)

@@ -232,12 +232,47 @@ namespace srm
 
     struct SrmFrontierDetector::Impl
     {
+        /** A frontier cell seen by one ray. */
+        struct Hit
+        {
+            std::uint32_t ray;
+            std::uint32_t cell;
+            float exit;  // distance along the ray where it leaves the cell [m]
+        };
+
+        /** What a vertex sees, as its last casts left it (with pruning and a change source: TrackGrid, Notified). */
+        struct View
+        {
+            enum Kind : std::uint8_t
+            {
+                None = 0,     // not cast by this detector (or forgotten)
+                Cast = 1,     // reach, hits, cells and watch are valid
+                Outside = 2   // outside the grid: never sees anything
+            };
+            Kind kind{None};
+            // The open flag this detector left (the caller may change it in between).
+            bool leftOpen{true};
+            // Cast from a cell that was not Free: sees nothing (reach and hits empty).
+            bool blind{false};
+            Position position{0.0, 0.0};
+            // Per ray: distance from the position to where the ray leaves the last cell it visited (its stopping
+            // cell included) [m].
+            std::vector<float> reach;
+            // Frontier cells seen, per ray (any cluster size).
+            std::vector<Hit> hits;
+            // The distinct cells of hits.
+            std::vector<std::uint32_t> cells;
+            // Blocks (reopenBlockSize^2 cells) within one block of a block a ray visited: a superset of where a
+            // change can alter what the vertex sees.
+            std::vector<std::uint64_t> watch;
+        };
+
         ClusterLabels labels;
 
         // Ray directions (unit vectors) for the current ray count.
         std::vector<Position> directions;
 
-        // Per-cell stamp of the vertex that last counted the cell in its gain.
+        // Per-cell stamp (distinct cells of a vertex).
         std::vector<std::uint32_t> seen;
         std::uint32_t seenStamp{0};
         // Per cluster id: the last vertex that saw it, the number of its cells that vertex sees, its vertices.
@@ -246,34 +281,34 @@ namespace srm
         std::vector<std::vector<std::size_t>> clusterVertices;
         std::vector<int> touched;
 
-        // Re-opening works on blocks of reopenBlockSize^2 cells, as bit sets (one bit per block).
+        // Change tracking works on blocks of reopenBlockSize^2 cells, as bit sets (one bit per block).
         bool tracking{false};
+        bool firstTrackedCall{false};
         GridGeometry trackedGeometry;
         int blocksX{0}, blocksY{0};
         std::size_t blockWords{0};
         // The grid's states at the previous call (TrackGrid).
         std::vector<std::uint8_t> shadow;
-        // Blocks with a cell that turned Free or Unknown since the previous call, each with the box of those cells.
+        // Blocks with a changed cell since the previous call, each with the box of those cells; the words of
+        // dirtyBits that are not zero.
         std::vector<std::uint64_t> dirtyBits;
         std::vector<Index> dirtyMin, dirtyMax;
         std::vector<std::size_t> dirtyList;
-        // Per vertex: 1 when closed by this detector with its watch set in watch[v], 2 when it can never see a
-        // frontier (outside the grid), 0 otherwise. The watch set holds the blocks within one cell of the cells its
-        // rays visited and within two cells of the small clusters it sees: only a change there can make it see a
-        // reported cluster (see the class comment).
-        std::vector<std::uint8_t> watchKind;
-        std::vector<std::vector<std::uint64_t>> watch;
-        // Per vertex closed by this detector: the frontier cells it sees (all in clusters below the minimum size).
-        std::vector<std::vector<std::uint32_t>> smallCells;
-        // Frontier cells seen by the last castVertex() (when recordBlocks), each once.
-        std::vector<std::uint32_t> castFrontier;
-        // Scratch of recheck(): rays to cast, clusters whose surroundings were added to the watch set.
+        std::vector<std::size_t> dirtyWords;
+        // The dirty blocks with a cell that turned Free or Unknown ("growing" changes: they can let a vertex see
+        // more); the others only had cells turning Occupied, which can only shorten rays and remove frontier cells.
+        std::vector<std::uint64_t> growBits;
+        std::vector<std::size_t> growWords;
+        std::vector<View> views;
+
+        // Scratch of the casts.
+        std::vector<Hit> newHits;
         std::vector<std::uint8_t> rayMark;
-        std::vector<std::size_t> markedRays;
-        std::vector<int> markedClusters;
-        // Blocks visited by the last castVertex() (when recordBlocks), and whether it left the grid's cells.
+        std::vector<std::uint32_t> markedRays;
+        // Per marked ray: the distance from which it is cast again [m] (0: from the vertex).
+        std::vector<double> resume;
         std::vector<std::uint64_t> castBits;
-        bool castInGrid{false};
+        std::vector<std::uint32_t> cells;  // distinct frontier cells of an untracked cast
 
         void setDirections(int n)
         {
@@ -285,6 +320,9 @@ namespace srm
                 const double a = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(n);
                 directions[static_cast<std::size_t>(k)] = Position(std::cos(a), std::sin(a));
             }
+            views.clear();  // the reach and hits are per ray
+            rayMark.assign(static_cast<std::size_t>(n), 0);
+            resume.assign(static_cast<std::size_t>(n), 0.0);
         }
 
         std::size_t blockOf(int x, int y) const
@@ -298,48 +336,72 @@ namespace srm
             bits[b >> 6] |= std::uint64_t{1} << (b & 63u);
         }
 
-        /** Set in \a bits the blocks that meet the 3 x 3 cells around (x, y) (clipped): at most four, as blocks are
-            wider than three cells. The hot path of castVertex(). */
-        void markAround(std::vector<std::uint64_t> &bits, int x, int y) const
+        static bool testBit(const std::vector<std::uint64_t> &bits, std::size_t b)
         {
-            static_assert(magic::reopenBlockSize >= 3, "a 3 x 3 square must meet at most 2 x 2 blocks");
-            const int bx0 = std::max(x - 1, 0) / magic::reopenBlockSize;
-            const int bx1 = std::min(x + 1, trackedGeometry.width - 1) / magic::reopenBlockSize;
-            const int by0 = std::max(y - 1, 0) / magic::reopenBlockSize;
-            const int by1 = std::min(y + 1, trackedGeometry.height - 1) / magic::reopenBlockSize;
-            const std::size_t row0 = static_cast<std::size_t>(by0) * static_cast<std::size_t>(blocksX);
-            setBit(bits, row0 + static_cast<std::size_t>(bx0));
-            if (bx1 != bx0)
-                setBit(bits, row0 + static_cast<std::size_t>(bx1));
-            if (by1 != by0)
+            return ((bits[b >> 6] >> (b & 63u)) & 1u) != 0;
+        }
+
+        /** OR into \a out the blocks of \a in and their eight neighbours (a row-major bit set; a shift across a
+            row's end sets a bit of the next row's other end, which only adds blocks). */
+        void dilateInto(const std::vector<std::uint64_t> &in, std::vector<std::uint64_t> &out) const
+        {
+            const std::size_t nw = blockWords;
+            const auto bx = static_cast<std::size_t>(blocksX);
+            const std::size_t blocks = bx * static_cast<std::size_t>(blocksY);
+            // Horizontal: in | in << 1 | in >> 1 (with the carries between words).
+            horizontal_.resize(nw);
+            for (std::size_t w = 0; w < nw; ++w)
             {
-                const std::size_t row1 = static_cast<std::size_t>(by1) * static_cast<std::size_t>(blocksX);
-                setBit(bits, row1 + static_cast<std::size_t>(bx0));
-                if (bx1 != bx0)
-                    setBit(bits, row1 + static_cast<std::size_t>(bx1));
+                const std::uint64_t v = in[w];
+                const std::uint64_t lo = w > 0 ? in[w - 1] >> 63 : 0;
+                const std::uint64_t hi = w + 1 < nw ? in[w + 1] << 63 : 0;
+                horizontal_[w] = v | (v << 1) | lo | (v >> 1) | hi;
             }
+            // Vertical: shifts by one row of blocks (bx bits).
+            const std::size_t ws = bx >> 6, bs = bx & 63u;
+            for (std::size_t w = 0; w < nw; ++w)
+            {
+                std::uint64_t acc = horizontal_[w];
+                // up: bit b gets bit b - bx
+                if (w >= ws)
+                {
+                    const std::size_t s = w - ws;
+                    std::uint64_t x = horizontal_[s] << bs;
+                    if (bs != 0 && s > 0)
+                        x |= horizontal_[s - 1] >> (64 - bs);
+                    acc |= x;
+                }
+                // down: bit b gets bit b + bx
+                if (w + ws < nw)
+                {
+                    const std::size_t s = w + ws;
+                    std::uint64_t x = horizontal_[s] >> bs;
+                    if (bs != 0 && s + 1 < nw)
+                        x |= horizontal_[s + 1] << (64 - bs);
+                    acc |= x;
+                }
+                out[w] |= acc;
+            }
+            if (blocks % 64 != 0)
+                out[nw - 1] &= (std::uint64_t{1} << (blocks % 64)) - 1;
         }
 
-        /** Set in \a bits the blocks that meet the square of cells [x - r, x + r] x [y - r, y + r] (clipped). */
-        void markSquare(std::vector<std::uint64_t> &bits, int x, int y, int r) const
-        {
-            const int x0 = std::max(x - r, 0) / magic::reopenBlockSize;
-            const int x1 = std::min(x + r, trackedGeometry.width - 1) / magic::reopenBlockSize;
-            const int y0 = std::max(y - r, 0) / magic::reopenBlockSize;
-            const int y1 = std::min(y + r, trackedGeometry.height - 1) / magic::reopenBlockSize;
-            for (int by = y0; by <= y1; ++by)
-                for (int bx = x0; bx <= x1; ++bx)
-                    setBit(bits, static_cast<std::size_t>(by) * static_cast<std::size_t>(blocksX) +
-                                     static_cast<std::size_t>(bx));
-        }
-
-        /** Record that cells in [lo, hi] (inside one block) turned Free or Unknown. */
-        void markChanged(const Index &lo, const Index &hi)
+        /** Record that cells in [lo, hi] (inside one block) changed; \a grow: one of them may have turned Free or
+            Unknown. */
+        void markChanged(const Index &lo, const Index &hi, bool grow)
         {
             const std::size_t b = blockOf(lo.x(), lo.y());
             const std::uint64_t bit = std::uint64_t{1} << (b & 63u);
+            if (grow && (growBits[b >> 6] & bit) == 0)
+            {
+                if (growBits[b >> 6] == 0)
+                    growWords.push_back(b >> 6);
+                growBits[b >> 6] |= bit;
+            }
             if ((dirtyBits[b >> 6] & bit) == 0)
             {
+                if (dirtyBits[b >> 6] == 0)
+                    dirtyWords.push_back(b >> 6);
                 dirtyBits[b >> 6] |= bit;
                 dirtyMin[b] = lo;
                 dirtyMax[b] = hi;
@@ -352,23 +414,36 @@ namespace srm
             }
         }
 
+        void clearDirty()
+        {
+            for (const std::size_t w : dirtyWords)
+                dirtyBits[w] = 0;
+            for (const std::size_t w : growWords)
+                growBits[w] = 0;
+            dirtyWords.clear();
+            growWords.clear();
+            dirtyList.clear();
+        }
+
         void startTracking(const OccupancyGrid &grid, const FrontierOptions &options)
         {
             const GridGeometry &g = grid.geometry();
             tracking = true;
+            firstTrackedCall = true;
             trackedGeometry = g;
             blocksX = (g.width + magic::reopenBlockSize - 1) / magic::reopenBlockSize;
             blocksY = (g.height + magic::reopenBlockSize - 1) / magic::reopenBlockSize;
             const std::size_t blocks = static_cast<std::size_t>(blocksX) * static_cast<std::size_t>(blocksY);
             blockWords = (blocks + 63) / 64;
             dirtyBits.assign(blockWords, 0);
+            growBits.assign(blockWords, 0);
+            growWords.clear();
             dirtyMin.assign(blocks, Index(0, 0));
             dirtyMax.assign(blocks, Index(-1, -1));
             dirtyList.clear();
+            dirtyWords.clear();
             castBits.assign(blockWords, 0);
-            watchKind.clear();
-            watch.clear();
-            smallCells.clear();
+            views.clear();
             if (options.reopen == ReopenPolicy::TrackGrid)
             {
                 shadow.resize(g.cellCount());
@@ -379,234 +454,34 @@ namespace srm
                 shadow.clear();
         }
 
-        void reopenVertex(RoadMapVertex &vertex, std::size_t v, FrontierStats &stats)
-        {
-            vertex.open = true;
-            if (v < watchKind.size())
-            {
-                watchKind[v] = 0;
-                smallCells[v].clear();
-            }
-            ++stats.verticesReopened;
-        }
-
-        /** Add to the watch set of \a v the surroundings (two cells) of the cluster \a id, once per recheck(). */
-        void watchCluster(std::size_t v, int id)
-        {
-            if (std::find(markedClusters.begin(), markedClusters.end(), id) != markedClusters.end())
-                return;
-            markedClusters.push_back(id);
-            for (const Index &c : labels.clusters()[static_cast<std::size_t>(id)])
-                markSquare(watch[v], c.x(), c.y(), 2);
-        }
-
-        /** Closed vertex \a v (at \a p), whose watch set meets a change: does it now see a cell of a reported
-            cluster? Only what the changes can affect is looked at again: the small clusters it saw (they may have
-            grown) and the rays that cross a changed box grown by one cell (the others cross no changed cell and no
-            cell next to one, so they see what they saw). Early exit at the first cell of a reported cluster; while
-            it stays closed, its watch set and small cells grow by what the rays cast now reach. */
-        bool recheck(const OccupancyGrid &grid, std::size_t v, const Position &p, const FrontierOptions &options,
-                     FrontierStats &stats)
-        {
-            ++stats.verticesRechecked;
-            const GridGeometry &g = grid.geometry();
-            std::vector<std::uint32_t> &small = smallCells[v];
-            for (const std::uint32_t i : small)
-            {
-                const int id = labels.classify(grid, g.fromLinear(i), i, options, stats);
-                if (id >= 0 && labels.clusters()[static_cast<std::size_t>(id)].size() >= options.minClusterSize)
-                    return true;
-            }
-            const auto start = g.worldToCell(p);
-            if (!start || grid.state(*start) != CellState::Free)
-                return false;  // still blind; its own cell stays in its watch set
-
-            // The rays that cross a changed box (grown by one cell) of its watch set.
-            const std::size_t n = directions.size();
-            rayMark.resize(n, 0);
-            markedRays.clear();
-            auto markRay = [&](long long k)
-            {
-                const auto kk = static_cast<std::size_t>(((k % static_cast<long long>(n)) + static_cast<long long>(n)) %
-                                                         static_cast<long long>(n));
-                if (rayMark[kk] == 0)
-                {
-                    rayMark[kk] = 1;
-                    markedRays.push_back(kk);
-                }
-            };
-            const std::vector<std::uint64_t> &w = watch[v];
-            const double twoPi = 2.0 * M_PI, perRadian = static_cast<double>(n) / twoPi;
-            for (const std::size_t b : dirtyList)
-            {
-                if (((w[b >> 6] >> (b & 63u)) & 1u) == 0)
-                    continue;
-                const Position lo = g.origin + g.resolution * (dirtyMin[b] - 1).cast<double>().matrix();
-                const Position hi = g.origin + g.resolution * (dirtyMax[b] + 2).cast<double>().matrix();
-                if (p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y())
-                {
-                    for (std::size_t k = 0; k < n; ++k)
-                        markRay(static_cast<long long>(k));
-                    break;
-                }
-                const Position centre = 0.5 * (lo + hi);
-                const double a0 = std::atan2(centre.y() - p.y(), centre.x() - p.x());
-                double dMin = 0.0, dMax = 0.0;
-                for (const Position &corner : {lo, hi, Position(lo.x(), hi.y()), Position(hi.x(), lo.y())})
-                {
-                    const double d = std::remainder(std::atan2(corner.y() - p.y(), corner.x() - p.x()) - a0, twoPi);
-                    dMin = std::min(dMin, d);
-                    dMax = std::max(dMax, d);
-                }
-                const auto kFrom = static_cast<long long>(std::ceil((a0 + dMin) * perRadian - 1e-6));
-                const auto kTo = static_cast<long long>(std::floor((a0 + dMax) * perRadian + 1e-6));
-                for (long long k = kFrom; k <= kTo; ++k)
-                    markRay(k);
-            }
-
-            const std::uint32_t stamp = nextSeenStamp();
-            for (const std::uint32_t i : small)
-                seen[i] = stamp;
-            markedClusters.clear();
-            bool found = false;
-            std::vector<std::uint64_t> &watchBits = watch[v];
-            for (const std::size_t k : markedRays)
-            {
-                rayMark[k] = 0;
-                if (found)
-                    continue;
-                traverseSegment(
-                    g, p, p + options.scopeRadius * directions[k],
-                    [&](const Index &c, double, double)
-                    {
-                        ++stats.cellsVisited;
-                        markAround(watchBits, c.x(), c.y());
-                        const std::size_t i = g.linear(c);
-                        if (grid.state(i) != CellState::Free)
-                            return false;
-                        const int id = labels.classify(grid, c, i, options, stats);
-                        if (id < 0)
-                            return true;
-                        if (labels.clusters()[static_cast<std::size_t>(id)].size() >= options.minClusterSize)
-                        {
-                            found = true;
-                            return false;
-                        }
-                        if (seen[i] != stamp)
-                        {
-                            seen[i] = stamp;
-                            small.push_back(static_cast<std::uint32_t>(i));
-                            watchCluster(v, id);
-                        }
-                        return true;
-                    });
-            }
-            return found;
-        }
-
-        /** Re-open the closed vertices of \a roadMap that a map change may let see a frontier. */
-        void reopen(const OccupancyGrid &grid, RoadMap &roadMap, const FrontierOptions &options, FrontierStats &stats)
+        /** TrackGrid: mark the cells whose state differs from the previous call's (64 cells at a time). */
+        void diffGrid(const OccupancyGrid &grid, FrontierStats &stats)
         {
             const GridGeometry &g = grid.geometry();
-            const std::size_t n = roadMap.vertexCount();
-            if (!tracking || trackedGeometry != g)
+            const std::size_t n = g.cellCount();
+            constexpr std::size_t chunk = 64;
+            const auto w = static_cast<std::size_t>(g.width);
+            for (std::size_t c0 = 0; c0 < n; c0 += chunk)
             {
-                startTracking(grid, options);
-                watchKind.assign(n, 0);
-                smallCells.assign(n, {});
-                for (std::size_t v = 0; v < n; ++v)
+                const std::size_t c1 = std::min(n, c0 + chunk);
+                unsigned diff = 0;
+                for (std::size_t i = c0; i < c1; ++i)
+                    diff |= static_cast<unsigned>(static_cast<std::uint8_t>(grid.state(i)) ^ shadow[i]);
+                if (diff == 0)
+                    continue;
+                for (std::size_t i = c0; i < c1; ++i)
                 {
-                    RoadMapVertex &vertex = roadMap.vertex(v);
-                    if (!vertex.open)
-                        reopenVertex(vertex, v, stats);
-                }
-                return;
-            }
-            watchKind.resize(n, 0);
-            watch.resize(n);
-            smallCells.resize(n);
-            if (options.reopen == ReopenPolicy::TrackGrid)
-            {
-                for (int y = 0; y < g.height; ++y)
-                {
-                    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width);
-                    for (int x = 0; x < g.width; ++x)
-                    {
-                        const std::size_t i = row + static_cast<std::size_t>(x);
-                        const auto s = static_cast<std::uint8_t>(grid.state(i));
-                        if (s == shadow[i])
-                            continue;
-                        shadow[i] = s;
-                        // A cell that became Occupied cannot make a frontier visible (see the class comment).
-                        if (s == static_cast<std::uint8_t>(CellState::Occupied))
-                            continue;
+                    const auto s = static_cast<std::uint8_t>(grid.state(i));
+                    if (s == shadow[i])
+                        continue;
+                    shadow[i] = s;
+                    const bool grow = s != static_cast<std::uint8_t>(CellState::Occupied);
+                    if (grow)
                         ++stats.changedCells;
-                        markChanged(Index(x, y), Index(x, y));
-                    }
+                    const Index c(static_cast<int>(i % w), static_cast<int>(i / w));
+                    markChanged(c, c, grow);
                 }
             }
-            if (dirtyList.empty())
-                return;
-            // For vertices closed by someone else: a ray reaches the cells within scopeRadius of the vertex, and the
-            // frontier test of such a cell reads neighbours up to sqrt(2) cells further.
-            const double reach = options.scopeRadius + std::sqrt(2.0) * g.resolution * 1.001;
-            for (std::size_t v = 0; v < n; ++v)
-            {
-                RoadMapVertex &vertex = roadMap.vertex(v);
-                if (vertex.open || watchKind[v] == 2)
-                    continue;
-                bool affected = false;
-                if (watchKind[v] == 1)
-                {
-                    const std::vector<std::uint64_t> &w = watch[v];
-                    for (std::size_t k = 0; k < blockWords && !affected; ++k)
-                        affected = (w[k] & dirtyBits[k]) != 0;
-                    affected = affected && recheck(grid, v, vertex.position, options, stats);
-                }
-                else
-                {
-                    for (const std::size_t b : dirtyList)
-                    {
-                        const Position lo = g.origin + g.resolution * dirtyMin[b].cast<double>().matrix();
-                        const Position hi = g.origin + g.resolution * (dirtyMax[b] + 1).cast<double>().matrix();
-                        if (distanceToRect(vertex.position, lo, hi) <= reach)
-                        {
-                            affected = true;
-                            break;
-                        }
-                    }
-                }
-                if (affected)
-                    reopenVertex(vertex, v, stats);
-            }
-            for (const std::size_t b : dirtyList)
-                dirtyBits[b >> 6] &= ~(std::uint64_t{1} << (b & 63u));
-            dirtyList.clear();
-        }
-
-        /** Remember the watch set of vertex \a v, closed after the last castVertex(): the blocks it visited (within
-            one cell), and those within two cells of the small clusters it sees. */
-        void recordWatch(std::size_t v, const std::vector<std::vector<Index>> &clusters)
-        {
-            if (!tracking)
-                return;
-            if (watchKind.size() <= v)
-                watchKind.resize(v + 1, 0);
-            if (watch.size() <= v)
-                watch.resize(v + 1);
-            if (smallCells.size() <= v)
-                smallCells.resize(v + 1);
-            if (!castInGrid)
-            {
-                watchKind[v] = 2;  // outside the grid: no change can ever let it see a frontier
-                return;
-            }
-            for (const int id : touched)
-                for (const Index &c : clusters[static_cast<std::size_t>(id)])
-                    markSquare(castBits, c.x(), c.y(), 2);
-            watchKind[v] = 1;
-            watch[v] = castBits;
-            smallCells[v] = castFrontier;
         }
 
         std::uint32_t nextSeenStamp()
@@ -619,62 +494,320 @@ namespace srm
             return seenStamp;
         }
 
-        /** Cast the rays around \a p for vertex \a v: classifies (and fills) the frontier cells seen and records,
-            in touched, the clusters seen with their visible cell counts; with \a recordBlocks, in castBits, the
-            blocks within one cell of the cells visited (stopping cells included). */
-        void castVertex(const OccupancyGrid &grid, const Position &p, std::size_t v, const FrontierOptions &options,
-                        bool recordBlocks, FrontierStats &stats)
+        /** OccupancyGrid::isFrontier() for a Free cell \a c (linear \a i), inlined. */
+        static bool freeCellIsFrontier(const OccupancyGrid &grid, const GridGeometry &g, const Index &c,
+                                       std::size_t i, int neighbours)
         {
-            touched.clear();
-            castFrontier.clear();
-            const GridGeometry &g = grid.geometry();
-            const auto start = g.worldToCell(p);
-            castInGrid = start.has_value();
-            if (!start)
-                return;
-            if (recordBlocks)
+            const auto w = static_cast<std::size_t>(g.width);
+            const auto unknown = [&](std::size_t j) { return grid.state(j) == CellState::Unknown; };
+            if (c.x() + 1 < g.width && unknown(i + 1))
+                return true;
+            if (c.x() > 0 && unknown(i - 1))
+                return true;
+            if (c.y() + 1 < g.height && unknown(i + w))
+                return true;
+            if (c.y() > 0 && unknown(i - w))
+                return true;
+            if (neighbours == 4)
+                return false;
+            for (int k = 4; k < 8; ++k)
             {
-                std::fill(castBits.begin(), castBits.end(), std::uint64_t{0});
-                markSquare(castBits, start->x(), start->y(), 1);
+                const Index nb(c.x() + neighbourDx[k], c.y() + neighbourDy[k]);
+                if (g.contains(nb) && grid.state(g.linear(nb)) == CellState::Unknown)
+                    return true;
             }
-            if (grid.state(*start) != CellState::Free)
-                return;
-            const std::uint32_t stamp = nextSeenStamp();
-            for (const Position &d : directions)
+            return false;
+        }
+
+        /** Cast the rays \a rays (all when null) from \a p, each from resume[k] on when \a rays is given (from the
+            vertex when 0): their frontier cells go to newHits; with \a view, the rays' reach and the blocks they
+            visit (castBits) are recorded. */
+        void castRays(const OccupancyGrid &grid, const Position &p, const std::vector<std::uint32_t> *rays,
+                      View *view, const FrontierOptions &options, FrontierStats &stats)
+        {
+            const GridGeometry &g = grid.geometry();
+            const int fn = neighbourCount(options.frontierConnectivity);
+            const auto n = static_cast<std::uint32_t>(directions.size());
+            const std::uint32_t count = rays != nullptr ? static_cast<std::uint32_t>(rays->size()) : n;
+            for (std::uint32_t r = 0; r < count; ++r)
             {
-                traverseSegment(g, p, p + options.scopeRadius * d,
-                                [&](const Index &c, double, double)
+                const std::uint32_t k = rays != nullptr ? (*rays)[r] : r;
+                const double from = rays != nullptr ? resume[k] : 0.0;
+                const double length = options.scopeRadius - from;
+                double tLast = 0.0;
+                std::size_t lastBlock = std::numeric_limits<std::size_t>::max();
+                const Position &d = directions[k];
+                // From the vertex exactly as the model says; a resumed ray follows the same line from a point on it.
+                const Position a = from > 0.0 ? Position(p + from * d) : p;
+                traverseSegment(g, a, p + options.scopeRadius * d,
+                                [&](const Index &c, double, double tExit)
                                 {
                                     ++stats.cellsVisited;
-                                    if (recordBlocks)
-                                        markAround(castBits, c.x(), c.y());
+                                    tLast = tExit;
+                                    if (view != nullptr)
+                                    {
+                                        const std::size_t b = blockOf(c.x(), c.y());
+                                        if (b != lastBlock)
+                                        {
+                                            setBit(castBits, b);
+                                            lastBlock = b;
+                                        }
+                                    }
                                     const std::size_t i = g.linear(c);
                                     if (grid.state(i) != CellState::Free)
                                         return false;
-                                    const int id = labels.classify(grid, c, i, options, stats);
-                                    if (id < 0 || seen[i] == stamp)
-                                        return true;
-                                    seen[i] = stamp;
-                                    if (recordBlocks)
-                                        castFrontier.push_back(static_cast<std::uint32_t>(i));
-                                    const auto cid = static_cast<std::size_t>(id);
-                                    if (cid >= clusterLastVertex.size())
-                                    {
-                                        clusterLastVertex.resize(cid + 1, noVertex);
-                                        clusterVisible.resize(cid + 1, 0);
-                                        clusterVertices.resize(cid + 1);
-                                    }
-                                    if (clusterLastVertex[cid] != v)
-                                    {
-                                        clusterLastVertex[cid] = v;
-                                        clusterVisible[cid] = 0;
-                                        touched.push_back(id);
-                                    }
-                                    ++clusterVisible[cid];
+                                    if (freeCellIsFrontier(grid, g, c, i, fn))
+                                        newHits.push_back({k, static_cast<std::uint32_t>(i),
+                                                           static_cast<float>(from + tExit * length)});
                                     return true;
                                 });
+                if (view != nullptr)
+                    view->reach[k] = static_cast<float>(from + tLast * length);
             }
         }
+
+        /** The distinct cells of \a hits into \a out. */
+        void distinctCells(const std::vector<Hit> &hits, std::vector<std::uint32_t> &out)
+        {
+            out.clear();
+            const std::uint32_t stamp = nextSeenStamp();
+            for (const Hit &h : hits)
+                if (seen[h.cell] != stamp)
+                {
+                    seen[h.cell] = stamp;
+                    out.push_back(h.cell);
+                }
+        }
+
+        /** A full cast of \a view from \a p: everything recorded anew. */
+        void fullCast(const OccupancyGrid &grid, View &view, const Position &p, const FrontierOptions &options,
+                      FrontierStats &stats)
+        {
+            const GridGeometry &g = grid.geometry();
+            view.position = p;
+            view.hits.clear();
+            view.cells.clear();
+            view.watch.assign(blockWords, 0);
+            const auto start = g.worldToCell(p);
+            if (!start)
+            {
+                view.kind = View::Outside;
+                view.reach.clear();
+                return;
+            }
+            view.kind = View::Cast;
+            std::fill(castBits.begin(), castBits.end(), std::uint64_t{0});
+            setBit(castBits, blockOf(start->x(), start->y()));
+            view.blind = grid.state(*start) != CellState::Free;
+            if (view.blind)
+                view.reach.clear();
+            else
+            {
+                view.reach.assign(directions.size(), 0.0f);
+                newHits.clear();
+                castRays(grid, p, nullptr, &view, options, stats);
+                view.hits.swap(newHits);
+                distinctCells(view.hits, view.cells);
+            }
+            dilateInto(castBits, view.watch);
+        }
+
+        /** Mark (in markedRays) the rays of \a view whose cells, up to the one that stopped them, may have changed
+            or have a changed neighbour: those that enter the box of a dirty block's changes grown by one cell.
+            Returns true when the position itself is in such a box (all rays). */
+        bool affectedRays(const GridGeometry &g, const View &view, const std::vector<std::uint64_t> &bitSet,
+                          const std::vector<std::size_t> &words)
+        {
+            markedRays.clear();
+            const Position &p = view.position;
+            const std::size_t n = directions.size();
+            const double twoPi = 2.0 * M_PI, perRadian = static_cast<double>(n) / twoPi;
+            for (const std::size_t w : words)
+            {
+                std::uint64_t bits = view.watch[w] & bitSet[w];
+                while (bits != 0)
+                {
+                    const std::size_t b = w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits));
+                    bits &= bits - 1;
+                    const Position lo = g.origin + g.resolution * (dirtyMin[b] - 1).cast<double>().matrix();
+                    const Position hi = g.origin + g.resolution * (dirtyMax[b] + 2).cast<double>().matrix();
+                    if (p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y())
+                        return true;
+                    const double d = distanceToRect(p, lo, hi) - 1e-6;
+                    const Position centre = 0.5 * (lo + hi);
+                    const double a0 = std::atan2(centre.y() - p.y(), centre.x() - p.x());
+                    double dMin = 0.0, dMax = 0.0;
+                    for (const Position &corner : {lo, hi, Position(lo.x(), hi.y()), Position(hi.x(), lo.y())})
+                    {
+                        const double da =
+                            std::remainder(std::atan2(corner.y() - p.y(), corner.x() - p.x()) - a0, twoPi);
+                        dMin = std::min(dMin, da);
+                        dMax = std::max(dMax, da);
+                    }
+                    const auto kFrom = static_cast<long long>(std::ceil((a0 + dMin) * perRadian - 1e-6));
+                    const auto kTo = static_cast<long long>(std::floor((a0 + dMax) * perRadian + 1e-6));
+                    const auto nn = static_cast<long long>(n);
+                    for (long long kk = kFrom; kk <= kTo; ++kk)
+                    {
+                        const auto k = static_cast<std::size_t>(((kk % nn) + nn) % nn);
+                        const double reach = static_cast<double>(view.reach[k]);
+                        if (reach < d)
+                            continue;
+                        // Where the ray enters the box (slab test); it is affected when that is within its reach.
+                        const Position &u = directions[k];
+                        double tIn = 0.0, tOut = reach + 1e-6;
+                        for (int axis = 0; axis < 2 && tIn <= tOut; ++axis)
+                        {
+                            const double o = p[axis], du = u[axis], l = lo[axis], h = hi[axis];
+                            if (std::abs(du) < 1e-15)
+                            {
+                                if (o < l || o > h)
+                                    tIn = tOut + 1.0;
+                                continue;
+                            }
+                            const double t1 = (l - o) / du, t2 = (h - o) / du;
+                            tIn = std::max(tIn, std::min(t1, t2));
+                            tOut = std::min(tOut, std::max(t1, t2));
+                        }
+                        if (tIn > tOut)
+                            continue;
+                        // Cast again from one cell before the box: the cells before it did not change and have no
+                        // changed neighbour.
+                        const double from = std::max(0.0, tIn - g.resolution);
+                        if (rayMark[k] == 0)
+                        {
+                            rayMark[k] = 1;
+                            resume[k] = from;
+                            markedRays.push_back(static_cast<std::uint32_t>(k));
+                        }
+                        else
+                            resume[k] = std::min(resume[k], from);
+                    }
+                }
+            }
+            return false;
+        }
+
+        /** Does \a view's watch set meet a block of \a bitSet (non-zero words \a words)? */
+        static bool watchMeets(const View &view, const std::vector<std::uint64_t> &bitSet,
+                               const std::vector<std::size_t> &words)
+        {
+            for (const std::size_t w : words)
+                if ((view.watch[w] & bitSet[w]) != 0)
+                    return true;
+            return false;
+        }
+
+        /** Bring \a view up to date with the changes (with \a growOnly, only with the blocks of growing changes:
+            the view then stays a superset of what the vertex sees); returns true when rays were cast. */
+        bool update(const OccupancyGrid &grid, View &view, bool growOnly, const FrontierOptions &options,
+                    FrontierStats &stats)
+        {
+            const std::vector<std::uint64_t> &bitSet = growOnly ? growBits : dirtyBits;
+            const std::vector<std::size_t> &words = growOnly ? growWords : dirtyWords;
+            if (view.kind != View::Cast || words.empty() || !watchMeets(view, bitSet, words))
+                return false;
+            const GridGeometry &g = grid.geometry();
+            if (view.blind || affectedRays(g, view, bitSet, words))
+            {
+                for (const std::uint32_t k : markedRays)
+                    rayMark[k] = 0;
+                fullCast(grid, view, view.position, options, stats);
+                return true;
+            }
+            if (markedRays.empty())
+                return false;
+            std::fill(castBits.begin(), castBits.end(), std::uint64_t{0});
+            newHits.clear();
+            castRays(grid, view.position, &markedRays, &view, options, stats);
+            // Drop the old hits of the recast rays past where they were cast again from, add the new ones.
+            std::size_t kept = 0;
+            for (const Hit &h : view.hits)
+                if (rayMark[h.ray] == 0 || static_cast<double>(h.exit) <= resume[h.ray])
+                    view.hits[kept++] = h;
+            view.hits.resize(kept);
+            view.hits.insert(view.hits.end(), newHits.begin(), newHits.end());
+            for (const std::uint32_t k : markedRays)
+                rayMark[k] = 0;
+            distinctCells(view.hits, view.cells);
+            dilateInto(castBits, view.watch);
+            return true;
+        }
+
+        /** Is one of \a seenCells in a reported cluster (classifying it)? */
+        bool anyReported(const OccupancyGrid &grid, const std::vector<std::uint32_t> &seenCells,
+                         const FrontierOptions &options, FrontierStats &stats)
+        {
+            const GridGeometry &g = grid.geometry();
+            for (const std::uint32_t i : seenCells)
+            {
+                const int id = labels.classify(grid, g.fromLinear(i), i, options, stats);
+                if (id >= 0 && labels.clusters()[static_cast<std::size_t>(id)].size() >= options.minClusterSize)
+                    return true;
+            }
+            return false;
+        }
+
+        /** Classify the distinct frontier cells \a seenCells of vertex \a v (growing their clusters): records the
+            clusters seen (touched, clusterVisible, clusterVertices); returns the gain and whether it sees a
+            reported cluster. */
+        std::size_t evaluate(const OccupancyGrid &grid, std::size_t v, const std::vector<std::uint32_t> &seenCells,
+                             const FrontierOptions &options, FrontierStats &stats, bool &seesReported)
+        {
+            const GridGeometry &g = grid.geometry();
+            touched.clear();
+            for (const std::uint32_t i : seenCells)
+            {
+                const int id = labels.classify(grid, g.fromLinear(i), i, options, stats);
+                if (id < 0)
+                    continue;  // no longer a frontier cell (Notified: a change not reported)
+                const auto cid = static_cast<std::size_t>(id);
+                if (cid >= clusterLastVertex.size())
+                {
+                    clusterLastVertex.resize(cid + 1, noVertex);
+                    clusterVisible.resize(cid + 1, 0);
+                    clusterVertices.resize(cid + 1);
+                }
+                if (clusterLastVertex[cid] != v)
+                {
+                    clusterLastVertex[cid] = v;
+                    clusterVisible[cid] = 0;
+                    touched.push_back(id);
+                }
+                ++clusterVisible[cid];
+            }
+            std::size_t gain = 0;
+            seesReported = false;
+            const auto &clusters = labels.clusters();
+            for (const int id : touched)
+            {
+                const auto cid = static_cast<std::size_t>(id);
+                clusterVertices[cid].push_back(v);
+                if (clusters[cid].size() >= options.minClusterSize)
+                {
+                    gain += clusterVisible[cid];
+                    seesReported = true;
+                }
+            }
+            return gain;
+        }
+
+        /** A change within scopeRadius + sqrt(2) resolution of \a p (for vertices closed by someone else)? */
+        bool dirtyWithinReach(const GridGeometry &g, const Position &p, const FrontierOptions &options) const
+        {
+            const double reach = options.scopeRadius + std::sqrt(2.0) * g.resolution * 1.001;
+            for (const std::size_t b : dirtyList)
+            {
+                const Position lo = g.origin + g.resolution * dirtyMin[b].cast<double>().matrix();
+                const Position hi = g.origin + g.resolution * (dirtyMax[b] + 1).cast<double>().matrix();
+                if (distanceToRect(p, lo, hi) <= reach)
+                    return true;
+            }
+            return false;
+        }
+
+    private:
+        mutable std::vector<std::uint64_t> horizontal_;
     };
 
     SrmFrontierDetector::SrmFrontierDetector(const FrontierOptions &options)
@@ -744,7 +877,7 @@ namespace srm
     {
         Impl &m = *impl_;
         if (!m.tracking)
-            return;  // the next call re-opens every closed vertex anyway
+            return;  // the next call re-opens every closed vertex and casts every view anyway
         const GridGeometry &g = m.trackedGeometry;
         const int x0 = std::max(min.x(), 0), y0 = std::max(min.y(), 0);
         const int x1 = std::min(max.x(), g.width - 1), y1 = std::min(max.y(), g.height - 1);
@@ -754,13 +887,15 @@ namespace srm
         for (int by = y0 / b; by <= y1 / b; ++by)
             for (int bx = x0 / b; bx <= x1 / b; ++bx)
                 m.markChanged(Index(std::max(x0, bx * b), std::max(y0, by * b)),
-                              Index(std::min(x1, bx * b + b - 1), std::min(y1, by * b + b - 1)));
+                              Index(std::min(x1, bx * b + b - 1), std::min(y1, by * b + b - 1)), true);
     }
 
     void SrmFrontierDetector::reset()
     {
         impl_->tracking = false;
+        impl_->views.clear();
         impl_->dirtyList.clear();
+        impl_->dirtyWords.clear();
     }
 
     FrontierResult SrmFrontierDetector::detect(const OccupancyGrid &grid, RoadMap &roadMap, const Position & /*robot*/)
@@ -780,46 +915,108 @@ namespace srm
         m.clusterLastVertex.clear();
         m.clusterVisible.clear();
         m.clusterVertices.clear();
-        if (options_.pruning && options_.reopen != ReopenPolicy::Never)
-            m.reopen(grid, roadMap, options_, stats);
 
-        const bool recordBlocks = options_.pruning && m.tracking;
         const std::size_t n = roadMap.vertexCount();
         result.vertexGain.assign(n, 0.0);
-        // A cluster is grown whole at its first cell, so its size is final as soon as a vertex sees it: the gain and
-        // the minimum-size test are settled vertex by vertex.
+        const bool tracked = options_.pruning && options_.reopen != ReopenPolicy::Never;
+        if (tracked)
+        {
+            if (!m.tracking || m.trackedGeometry != g)
+                m.startTracking(grid, options_);
+            else
+            {
+                m.firstTrackedCall = false;
+                if (options_.reopen == ReopenPolicy::TrackGrid)
+                    m.diffGrid(grid, stats);
+            }
+            if (m.views.size() > n)
+                m.views.resize(n);
+            m.views.resize(n);
+        }
+
         for (std::size_t v = 0; v < n; ++v)
         {
             RoadMapVertex &vertex = roadMap.vertex(v);
-            if (options_.pruning && !vertex.open)
+            if (!tracked)
             {
-                vertex.informationGain = 0.0;
+                // No views kept: cast every ray of every (open) vertex.
+                if (options_.pruning && !vertex.open)
+                {
+                    vertex.informationGain = 0.0;
+                    continue;
+                }
+                ++stats.verticesChecked;
+                m.newHits.clear();
+                const auto start = g.worldToCell(vertex.position);
+                if (start && grid.state(*start) == CellState::Free)
+                    m.castRays(grid, vertex.position, nullptr, nullptr, options_, stats);
+                m.distinctCells(m.newHits, m.cells);
+                bool seesReported = false;
+                const std::size_t gain = m.evaluate(grid, v, m.cells, options_, stats, seesReported);
+                result.vertexGain[v] = static_cast<double>(gain);
+                vertex.informationGain = static_cast<double>(gain);
+                if (!seesReported && options_.pruning)
+                {
+                    vertex.open = false;
+                    ++stats.verticesClosed;
+                }
                 continue;
             }
-            ++stats.verticesChecked;
-            m.castVertex(grid, vertex.position, v, options_, recordBlocks, stats);
-            std::size_t gain = 0;
-            bool seesReported = false;
-            const auto &clusters = m.labels.clusters();
-            for (const int id : m.touched)
+
+            Impl::View &view = m.views[v];
+            const bool wasOpen = vertex.open;
+            if (view.kind != Impl::View::None && !(view.position == vertex.position))
+                view.kind = Impl::View::None;  // not the vertex this view was cast for
+            const bool ours = view.kind != Impl::View::None && !view.leftOpen;
+            if (!wasOpen && !ours)
             {
-                const auto cid = static_cast<std::size_t>(id);
-                m.clusterVertices[cid].push_back(v);
-                if (clusters[cid].size() >= options_.minClusterSize)
+                // Closed by someone else: re-opened on the first call, or on a change within its reach.
+                if (!m.firstTrackedCall && !m.dirtyWithinReach(g, vertex.position, options_))
                 {
-                    gain += m.clusterVisible[cid];
-                    seesReported = true;
+                    vertex.informationGain = 0.0;
+                    continue;
+                }
+                vertex.open = true;
+                ++stats.verticesReopened;
+                view.kind = Impl::View::None;
+            }
+            bool cast = false;
+            if (view.kind == Impl::View::None)
+            {
+                m.fullCast(grid, view, vertex.position, options_, stats);
+                cast = true;
+            }
+            else
+            {
+                // A closed vertex follows only the growing changes: its view may keep cells it no longer sees, so
+                // when that superset meets a reported cluster, it is cast again in full before being re-opened.
+                const bool closed = !vertex.open;
+                cast = m.update(grid, view, closed, options_, stats);
+                if (closed && m.anyReported(grid, view.cells, options_, stats))
+                {
+                    m.fullCast(grid, view, vertex.position, options_, stats);
+                    cast = true;
                 }
             }
+            if (cast)
+            {
+                ++stats.verticesChecked;
+                if (!vertex.open)
+                    ++stats.verticesRechecked;
+            }
+            bool seesReported = false;
+            const std::size_t gain = m.evaluate(grid, v, view.cells, options_, stats, seesReported);
+            if (seesReported && !vertex.open)
+                ++stats.verticesReopened;
+            if (!seesReported && vertex.open)
+                ++stats.verticesClosed;
+            vertex.open = seesReported;
+            view.leftOpen = seesReported;
             result.vertexGain[v] = static_cast<double>(gain);
             vertex.informationGain = static_cast<double>(gain);
-            if (!seesReported && options_.pruning)
-            {
-                vertex.open = false;
-                ++stats.verticesClosed;
-                m.recordWatch(v, clusters);
-            }
         }
+        if (tracked)
+            m.clearDirty();
         emitClusters(m.labels.clusters(), &m.clusterVertices, g, options_, result);
         stats.time = secondsSince(startTime);
         return result;

@@ -251,7 +251,8 @@ namespace srm
                 if (stamp_[i] != s)
                 {
                     stamp_[i] = s;
-                    gain += expectedReduction(logOdds_[i]);
+                    const double r = expectedReduction(logOdds_[i]);
+                    gain += rays.clampNegative ? std::max(0.0, r) : r;
                 }
                 return state_[i] != static_cast<std::uint8_t>(CellState::Occupied);
             });

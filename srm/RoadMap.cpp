@@ -886,6 +886,23 @@ namespace srm
         return result;
     }
 
+    std::vector<double> RoadMap::distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors) const
+    {
+        const Impl &m = impl();
+        m.checkVertex(source);
+        const std::size_t n = m.size();
+        std::vector<std::size_t> predecessor(n);
+        std::vector<double> distance(n, std::numeric_limits<double>::infinity());
+        const boost::filtered_graph<Graph, UsableEdge> usable(m.graph, UsableEdge{&m.graph});
+        boost::dijkstra_shortest_paths(usable, source,
+                                       boost::predecessor_map(predecessor.data())
+                                           .distance_map(distance.data())
+                                           .weight_map(boost::get(&RoadMapEdge::cost, m.graph)));
+        if (predecessors != nullptr)
+            *predecessors = std::move(predecessor);
+        return distance;
+    }
+
     void RoadMap::setEdgeCost(EdgeCostFunction cost)
     {
         Impl &m = impl();

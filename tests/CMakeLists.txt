@@ -33,6 +33,7 @@ srm_add_test(test_RealMaps unit/core/test_RealMaps.cpp srm_core)
 
 srm_add_test(test_RoadMap unit/core/test_RoadMap.cpp srm_core)
 srm_add_test(test_FrontierDetector unit/core/test_FrontierDetector.cpp srm_core)
+srm_add_test(test_SemanticMap unit/core/test_SemanticMap.cpp srm_core)
 
 # planners
 srm_add_test(test_GridValidityChecker unit/planners/test_GridValidityChecker.cpp srm_planners)
@@ -55,6 +56,8 @@ srm_add_test(test_MapSpec unit/evaluation/test_MapSpec.cpp srm_evaluation)
 srm_add_test(test_EmbeddedMaps unit/evaluation/test_EmbeddedMaps.cpp srm_evaluation)
 srm_add_test(test_ScriptedTour unit/evaluation/test_ScriptedTour.cpp srm_evaluation)
 srm_add_test(test_Snapshot unit/evaluation/test_Snapshot.cpp srm_evaluation)
+srm_add_test(test_GeometricLabellerAccuracy unit/evaluation/test_GeometricLabellerAccuracy.cpp srm_evaluation)
+srm_add_test(test_Oracle unit/evaluation/test_Oracle.cpp srm_evaluation)
 srm_add_integration_test(test_RoadMapOnTour integration/test_RoadMapOnTour.cpp srm_evaluation srm_planners)
 srm_add_integration_test(test_FrontierOnTour integration/test_FrontierOnTour.cpp srm_evaluation)
 

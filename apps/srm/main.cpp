@@ -4,19 +4,35 @@
 
 // The `srm` command-line program. Subcommands:
 //   srm maps [--resolution R] [--render DIR] [--export DIR]   the embedded test maps and their statistics
+//   srm explore --map NAME_OR_YAML --strategy S --seed N --out DIR   one exploration run, its metrics and pictures
+//   srm compare --map NAME_OR_YAML --strategies a,b,.. --seeds N --out DIR   strategies side by side, a table
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include <ompl/util/Console.h>
 
 #include <CLI/CLI.hpp>
 
 #include "srm/Exceptions.h"
 #include "srm/MapIO.h"
+#include "srm/Types.h"
+#include "srm/Image.h"
 #include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/Exploration.h"
 #include "srm/evaluation/MapSpec.h"
+#include "srm/evaluation/Oracle.h"
 #include "srm/evaluation/Render.h"
+#include "srm/evaluation/World.h"
+#include "srm/planners/ExplorationStrategy.h"
 
 namespace
 {
@@ -66,6 +82,368 @@ namespace
             std::printf("map_server maps and label layers written to %s\n", options.exportDir.c_str());
         return 0;
     }
+
+    namespace ev = srm::evaluation;
+
+    /** Options shared by `explore` and `compare`. */
+    struct ExploreOptions
+    {
+        std::string map{"map3"};
+        std::string labels;
+        double resolution{0.05};
+        std::string strategy{"srm"};
+        std::string strategies{"srm,nearest,maxent,combined"};
+        std::string planner;
+        std::string labeller;
+        std::string start;
+        unsigned int seed{1};
+        unsigned int seeds{1};
+        std::string out;
+        double timeLimit{3600.0};
+        int frames{12};
+        int scale{2};
+        bool noOptimize{false};
+        bool optimize{false};
+        bool noCompute{false};
+        bool quiet{false};
+        bool noOracle{false};
+    };
+
+    /** The world of --map: an embedded map by name (rendered at --resolution, with its label layer and start), or
+        a map_server YAML (with --labels, its label layer). */
+    ev::World loadWorld(const ExploreOptions &o)
+    {
+        if (ev::isEmbeddedMap(o.map))
+        {
+            if (!o.labels.empty())
+                throw srm::InvalidArgument("--labels: the embedded map '" + o.map + "' has its own label layer");
+            const ev::RenderedMap r = ev::renderEmbeddedMap(o.map, o.resolution);
+            return ev::World(r.map, r.labels, o.map, r.start);
+        }
+        if (o.map.size() < 5 || (o.map.substr(o.map.size() - 5) != ".yaml" && o.map.substr(o.map.size() - 4) != ".yml"))
+        {
+            std::string known;
+            for (const auto &n : ev::embeddedMapNames())
+                known += (known.empty() ? "" : ", ") + n;
+            throw srm::InvalidArgument("--map: '" + o.map + "' is neither an embedded map (" + known +
+                                       ") nor a map_server .yaml file");
+        }
+        return ev::World::load(o.map, o.labels);
+    }
+
+    std::optional<srm::Pose2D> parseStart(const std::string &text)
+    {
+        if (text.empty())
+            return std::nullopt;
+        std::vector<double> v;
+        std::stringstream in(text);
+        std::string item;
+        while (std::getline(in, item, ','))
+        {
+            std::size_t used = 0;
+            double x = 0.0;
+            try
+            {
+                x = std::stod(item, &used);
+            }
+            catch (const std::exception &)
+            {
+                used = 0;
+            }
+            if (used == 0 || used != item.size() || !std::isfinite(x))
+                throw srm::InvalidArgument("--start: '" + text + "' is not X,Y or X,Y,YAW (numbers in m and rad)");
+            v.push_back(x);
+        }
+        if (v.size() != 2 && v.size() != 3)
+            throw srm::InvalidArgument("--start: '" + text + "' is not X,Y or X,Y,YAW (numbers in m and rad)");
+        return srm::Pose2D{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
+    }
+
+    ev::ExplorationOptions explorationOptions(const ExploreOptions &o, const std::string &strategy, unsigned int seed)
+    {
+        ev::ExplorationOptions e;
+        e.strategy = strategy;
+        e.planner = o.planner;
+        e.labeller = o.labeller;
+        e.seed = seed;
+        e.missionTimeLimit = o.timeLimit;
+        e.start = parseStart(o.start);
+        e.countComputeTime = !o.noCompute;
+        if (o.noOptimize)
+            e.optimize = false;
+        if (o.optimize)
+            e.optimize = true;
+        srm::planners::createStrategy(strategy);  // unknown names fail here, naming the known ones
+        e.validate();
+        return e;
+    }
+
+    /** A fresh temporary folder next to \a dir; the caller renames it into place. */
+    std::filesystem::path temporaryNextTo(const std::filesystem::path &dir)
+    {
+        namespace fs = std::filesystem;
+        const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+        fs::create_directories(parent);
+        for (int i = 0;; ++i)
+        {
+            const fs::path t = parent / ("." + dir.filename().string() + ".tmp" + std::to_string(i));
+            if (!fs::exists(t))
+            {
+                fs::create_directories(t);
+                return t;
+            }
+        }
+    }
+
+    /** Move \a tmp to \a dir. An existing \a dir is replaced only when it is empty or an earlier output (it holds
+        metrics.json or summary.csv). */
+    void commitFolder(const std::filesystem::path &tmp, const std::filesystem::path &dir)
+    {
+        namespace fs = std::filesystem;
+        if (fs::exists(dir))
+        {
+            const bool ours = fs::is_directory(dir) && (fs::is_empty(dir) || fs::exists(dir / "metrics.json") ||
+                                                        fs::exists(dir / "summary.csv"));
+            if (!ours)
+            {
+                fs::remove_all(tmp);
+                throw srm::FileError(dir.string(), "",
+                                     "the --out folder exists and is not empty nor an earlier srm output; not replaced");
+            }
+            fs::remove_all(dir);
+        }
+        fs::rename(tmp, dir);
+    }
+
+    struct RunSummary
+    {
+        ev::ExplorationMetrics metrics;
+        std::size_t trajectoryCollisions{0};
+    };
+
+    /** One run into \a dir (a folder that is then complete): metrics.json, timeseries.csv, trajectory.csv,
+        decisions.csv, final.png and frames/. */
+    RunSummary exploreInto(const ev::World &world, const ev::ExplorationOptions &options, const std::filesystem::path &dir,
+                           const ExploreOptions &o, std::optional<double> oracle, const std::string &prefix)
+    {
+        namespace fs = std::filesystem;
+        ev::Exploration exploration(world, options);
+        fs::create_directories(dir / "frames");
+        int frame = 0;
+        double nextFrame = 0.0;
+        const double frameEvery = o.frames > 0 ? 1.0 / o.frames : 2.0;
+        auto progress = [&](const ev::Exploration &e)
+        {
+            const auto &r = e.result();
+            const auto &s = r.timeSeries.back();
+            if (!o.quiet)
+                std::fprintf(stderr, "\r%s t %7.1f s  path %6.1f m  coverage %5.1f %%  H %9.0f bits  decisions %4zu ",
+                             prefix.c_str(), s.missionTime, s.pathLength, 100.0 * s.coverage, s.entropy,
+                             r.decisions.size());
+            if (o.frames > 0 && s.coverage >= nextFrame)
+            {
+                char name[64];
+                std::snprintf(name, sizeof name, "frame_%03d.png", frame++);
+                ev::renderExploration(e, o.scale).save((dir / "frames" / name).string());
+                nextFrame = s.coverage + frameEvery;
+            }
+        };
+        const ev::ExplorationResult &result = exploration.run(progress);
+        if (!o.quiet)
+            std::fprintf(stderr, "\n");
+        if (o.frames > 0)
+        {
+            char name[64];
+            std::snprintf(name, sizeof name, "frame_%03d.png", frame);
+            ev::renderExploration(exploration, o.scale).save((dir / "frames" / name).string());
+        }
+        ev::renderExploration(exploration, o.scale).save((dir / "final.png").string());
+        ev::writeMetricsJson((dir / "metrics.json").string(), result, oracle);
+        ev::writeTimeSeriesCsv((dir / "timeseries.csv").string(), result);
+        ev::writeTrajectoryCsv((dir / "trajectory.csv").string(), result);
+        ev::writeDecisionsCsv((dir / "decisions.csv").string(), result);
+        RunSummary summary;
+        summary.metrics = result.metrics;
+        summary.trajectoryCollisions = ev::countTrajectoryCollisions(world, result.trajectory, options.robot.radius);
+        return summary;
+    }
+
+    std::optional<double> oracleLength(const ev::World &world, const ev::ExplorationOptions &options,
+                                       const ExploreOptions &o)
+    {
+        if (o.noOracle)
+            return std::nullopt;
+        // The start exactly as the run resolves it.
+        const srm::Pose2D start = options.start ? *options.start :
+                                                  (world.start() ? *world.start() :
+                                                                   ev::defaultStart(world, options.robot.radius));
+        const ev::OracleResult oracle = ev::computeOracleTour(
+            world, srm::Position(start.x, start.y), ev::OracleOptions::fromLaser(options.laser, options.robot.radius));
+        return oracle.tourLength;
+    }
+
+    void printHeader()
+    {
+        std::printf("%-9s %-10s %5s %10s %10s %10s %9s %9s %8s %9s  %s\n", "strategy", "planner", "seed", "path[m]",
+                    "mission[s]", "travel[s]", "compute[s]", "coverage", "/oracle", "decisions", "stop");
+    }
+
+    void printRow(const RunSummary &r, std::optional<double> oracle)
+    {
+        const auto &m = r.metrics;
+        const double ratio = oracle && *oracle > 0.0 ? m.pathLength / *oracle : std::nan("");
+        std::printf("%-9s %-10s %5u %10.1f %10.1f %10.1f %9.2f %8.1f%% %8.2f %9zu  %s%s\n", m.strategy.c_str(),
+                    m.planner.c_str(), static_cast<unsigned int>(m.seed), m.pathLength, m.missionTime, m.travelTime,
+                    m.computeTime, 100.0 * m.coverage, ratio, m.decisions, m.stopReason.c_str(),
+                    r.trajectoryCollisions > 0 ? " COLLISIONS" : "");
+    }
+
+    int runExplore(const ExploreOptions &o)
+    {
+        namespace fs = std::filesystem;
+        if (o.out.empty())
+            throw srm::InvalidArgument("--out is required");
+        const ev::World world = loadWorld(o);
+        const ev::ExplorationOptions options = explorationOptions(o, o.strategy, o.seed);
+        const std::optional<double> oracle = oracleLength(world, options, o);
+        const fs::path dir(o.out);
+        const fs::path tmp = temporaryNextTo(dir);
+        try
+        {
+            const RunSummary r = exploreInto(world, options, tmp, o, oracle, "[" + o.strategy + "]");
+            commitFolder(tmp, dir);
+            printHeader();
+            printRow(r, oracle);
+            std::printf("results written to %s\n", dir.string().c_str());
+            return r.trajectoryCollisions > 0 ? 3 : 0;
+        }
+        catch (...)
+        {
+            std::error_code ignored;
+            fs::remove_all(tmp, ignored);
+            throw;
+        }
+    }
+
+    std::vector<std::string> splitList(const std::string &text)
+    {
+        std::vector<std::string> out;
+        std::stringstream in(text);
+        std::string item;
+        while (std::getline(in, item, ','))
+            if (!item.empty())
+                out.push_back(item);
+        if (out.empty())
+            throw srm::InvalidArgument("--strategies: '" + text + "' names no strategy");
+        return out;
+    }
+
+    int runCompare(const ExploreOptions &o)
+    {
+        namespace fs = std::filesystem;
+        if (o.out.empty())
+            throw srm::InvalidArgument("--out is required");
+        if (o.seeds < 1)
+            throw srm::InvalidArgument("--seeds must be >= 1, got 0");
+        const ev::World world = loadWorld(o);
+        const std::vector<std::string> strategies = splitList(o.strategies);
+        for (const auto &s : strategies)
+            explorationOptions(o, s, o.seed);  // check every name before the first run
+        const std::optional<double> oracle = oracleLength(world, explorationOptions(o, strategies.front(), o.seed), o);
+        if (oracle)
+            std::printf("map %s: oracle tour %.1f m (full-knowledge reference, see Oracle.h)\n", world.name().c_str(),
+                        *oracle);
+        const fs::path dir(o.out);
+        const fs::path tmp = temporaryNextTo(dir);
+        try
+        {
+            std::vector<RunSummary> runs;
+            std::ostringstream csv;
+            csv << "strategy,planner,seed,path_length_m,mission_time_s,travel_time_s,compute_time_s,coverage,"
+                   "oracle_path_length_m,path_over_oracle,decisions,finished,stop_reason,collisions\n";
+            for (const auto &s : strategies)
+                for (unsigned int k = 0; k < o.seeds; ++k)
+                {
+                    const unsigned int seed = o.seed + k;
+                    const auto options = explorationOptions(o, s, seed);
+                    const fs::path runDir = tmp / (s + "_seed" + std::to_string(seed));
+                    runs.push_back(exploreInto(world, options, runDir, o, oracle, "[" + s + " seed " + std::to_string(seed) + "]"));
+                    const auto &m = runs.back().metrics;
+                    csv << m.strategy << ',' << m.planner << ',' << m.seed << ',' << m.pathLength << ','
+                        << m.missionTime << ',' << m.travelTime << ',' << m.computeTime << ',' << m.coverage << ','
+                        << (oracle ? *oracle : std::nan("")) << ','
+                        << (oracle && *oracle > 0 ? m.pathLength / *oracle : std::nan("")) << ',' << m.decisions
+                        << ',' << (m.finished ? "true" : "false") << ',' << m.stopReason << ','
+                        << runs.back().trajectoryCollisions << '\n';
+                }
+            srm::writeFileAtomically((tmp / "summary.csv").string(), csv.str());
+            commitFolder(tmp, dir);
+            std::printf("\n");
+            printHeader();
+            bool collided = false;
+            for (const auto &r : runs)
+            {
+                printRow(r, oracle);
+                collided = collided || r.trajectoryCollisions > 0;
+            }
+            std::printf("results written to %s (summary.csv, one folder per run)\n", dir.string().c_str());
+            return collided ? 3 : 0;
+        }
+        catch (...)
+        {
+            std::error_code ignored;
+            fs::remove_all(tmp, ignored);
+            throw;
+        }
+    }
+
+    void addExploreOptions(CLI::App *cmd, ExploreOptions &o, bool compare)
+    {
+        cmd->add_option("--map", o.map,
+                        "An embedded test map (map1..map4) or a ROS map_server YAML (unknown cells of a map without a "
+                        "label layer count as obstacles)")
+            ->capture_default_str();
+        cmd->add_option("--labels", o.labels, "Ground-truth label layer YAML for a map_server map (srm maps --export)");
+        cmd->add_option("--resolution", o.resolution, "Resolution the embedded maps are rendered at [m/cell]")
+            ->check(CLI::Range(0.02, 0.5))
+            ->capture_default_str();
+        if (compare)
+        {
+            cmd->add_option("--strategies", o.strategies, "Comma-separated strategies: srm, nearest, maxent, combined")
+                ->capture_default_str();
+            cmd->add_option("--seeds", o.seeds, "Runs per strategy, with seeds --seed, --seed + 1, ...")
+                ->check(CLI::Range(1u, 1000u))
+                ->capture_default_str();
+        }
+        else
+            cmd->add_option("--strategy", o.strategy, "srm (hierarchical, the paper's), nearest (nearest frontier), "
+                                                      "maxent (max entropy) or combined (gamma1 I - gamma2 cost)")
+                ->capture_default_str();
+        cmd->add_option("--planner", o.planner,
+                        "Path planner: srm (SRM planner on the road map), grid (Dijkstra on the grid, shortcut), "
+                        "rrtstar, rrtconnect or prmstar (OMPL on the grid); default: the strategy's own (srm for srm, "
+                        "grid for nearest and maxent, rrtstar for combined)");
+        cmd->add_option("--labeller", o.labeller,
+                        "Semantic labeller: ground-truth or geometric; default ground-truth when the map has labels");
+        cmd->add_option("--seed", o.seed, "Seed of the run (laser noise, sampling, planners, CEM)")->capture_default_str();
+        cmd->add_option("--out", o.out, "Output folder (created; replaced when it holds an earlier output)")->required();
+        cmd->add_option("--start", o.start,
+                        "Start pose X,Y[,YAW] [m, rad]; default the map's start, or the free cell nearest the centre of "
+                        "the largest region where the robot fits");
+        cmd->add_option("--time-limit", o.timeLimit, "Mission time limit [s]")
+            ->check(CLI::Range(1.0, 1e6))
+            ->capture_default_str();
+        cmd->add_option("--frames", o.frames, "Frames to render over the run (0: none), into OUT/frames")
+            ->check(CLI::Range(0, 200))
+            ->capture_default_str();
+        cmd->add_option("--scale", o.scale, "Pixels per cell of the pictures")->check(CLI::Range(1, 8))->capture_default_str();
+        cmd->add_flag("--no-optimize", o.noOptimize, "Do not refine paths with CEM (srm refines them by default)");
+        cmd->add_flag("--optimize", o.optimize, "Refine every strategy's paths with CEM");
+        cmd->add_flag("--no-compute-time", o.noCompute,
+                      "Leave the measured computation time out of the mission time (travel time only)");
+        cmd->add_flag("--no-oracle", o.noOracle, "Skip the oracle reference tour");
+        cmd->add_flag("--quiet", o.quiet, "No progress line on stderr");
+    }
 }  // namespace
 
 int main(int argc, char **argv)
@@ -88,6 +466,18 @@ int main(int argc, char **argv)
         ->check(CLI::Range(1, 8))
         ->capture_default_str();
 
+    ExploreOptions explore;
+    auto *exploreCmd = app.add_subcommand(
+        "explore", "Explore a map with one strategy: writes OUT/metrics.json, timeseries.csv, trajectory.csv, "
+                   "decisions.csv, final.png and frames/ (a progress line goes to stderr)");
+    addExploreOptions(exploreCmd, explore, false);
+    ExploreOptions compare;
+    compare.frames = 0;
+    auto *compareCmd = app.add_subcommand(
+        "compare", "Explore a map with several strategies and seeds side by side and print a table (path length, "
+                   "mission time, coverage, ratio to the oracle tour); writes OUT/summary.csv and one folder per run");
+    addExploreOptions(compareCmd, compare, true);
+
     try
     {
         app.parse(argc, argv);
@@ -99,8 +489,13 @@ int main(int argc, char **argv)
 
     try
     {
+        ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
         if (mapsCmd->parsed())
             return runMaps(maps);
+        if (exploreCmd->parsed())
+            return runExplore(explore);
+        if (compareCmd->parsed())
+            return runCompare(compare);
     }
     catch (const srm::Exception &e)
     {

@@ -28,17 +28,21 @@ namespace srm
         Naive = 3         ///< NaiveFrontierDetector (every cell of the grid)
     };
 
-    /** \brief How the pruned SRM detector learns that the map changed under a closed vertex. */
+    /** \brief How the pruned SRM detector learns that the map changed (to update the views it keeps and re-open
+        closed vertices, see SrmFrontierDetector). */
     enum class ReopenPolicy : std::uint8_t
     {
         /** detect() compares the grid's cell states with its own copy from the previous call (one byte per cell,
-            O(cells) with a small constant); nothing is asked of the caller. */
+            64 cells at a time: O(cells) with a small constant); nothing is asked of the caller. */
         TrackGrid = 0,
-        /** Only the boxes passed to notifyChanged() since the previous call count as changed: O(changes), but a
-            change the caller does not report never re-opens a vertex. */
+        /** Only the boxes passed to notifyChanged() since the previous call count as changed: O(changes). Report
+            every cell whose state changed, those that turned Occupied included (OccupancyGrid::integrateScan()'s
+            ScanUpdate::changedCells are exactly these): a change that is not reported is not seen, neither by the
+            views of the open vertices (their gains) nor by the closed ones (re-opening). */
         Notified = 1,
-        /** A closed vertex stays closed for good, as Alg. 2 is written: the cheapest, but a frontier that later
-            appears in the scope of a closed vertex is found only if an open vertex sees it. */
+        /** A closed vertex stays closed for good, as Alg. 2 is written, and no views are kept: every open vertex
+            casts all its rays at every call. A frontier that later appears in the scope of a closed vertex is found
+            only if an open vertex sees it. */
         Never = 2
     };
 
@@ -60,9 +64,10 @@ namespace srm
             which spaces neighbouring rays at most one cell apart at the scope's rim, so that every cell inside
             the scope with a free line of sight is crossed by a ray (see SrmFrontierDetector). */
         int rays{0};
-        /** \brief SRM: close the vertices that see no cell of a reported cluster and skip them until the map changes
-            in their view (Alg. 2, see SrmFrontierDetector). false: every vertex is checked at every call and the open
-            flags are neither read nor written. */
+        /** \brief SRM: close the vertices that see no cell of a reported cluster and, with TrackGrid or Notified,
+            keep what each vertex sees between calls, casting again only the rays a change may affect (Alg. 2, see
+            SrmFrontierDetector). false: every ray of every vertex is cast at every call and the open flags are
+            neither read nor written. */
         bool pruning{true};
         /** \brief SRM with pruning: how map changes re-open closed vertices. */
         ReopenPolicy reopen{ReopenPolicy::TrackGrid};
@@ -97,18 +102,19 @@ namespace srm
             search queue (WFD) and neighbour reads of the flood fills and searches, each counted every time (the
             neighbour reads inside the frontier test itself are not counted). */
         std::size_t cellsVisited{0};
-        /** \brief SRM: vertices whose rays were cast. */
+        /** \brief SRM: vertices with rays cast by this call: all their rays (unpruned, Never, a vertex seen for the
+            first time, a closed vertex about to be re-opened) or only those a change may affect (a kept view). */
         std::size_t verticesChecked{0};
-        /** \brief SRM with pruning: vertices closed by this call. */
+        /** \brief SRM with pruning: vertices closed by this call (open before, seeing no reported cluster now). */
         std::size_t verticesClosed{0};
-        /** \brief SRM with pruning: closed vertices re-opened by this call because, after a map change, a re-check
-            found a reported cluster in their view (or because the detector saw this grid for the first time). */
+        /** \brief SRM with pruning: closed vertices re-opened by this call: they see a reported cluster again (or
+            the detector saw this grid for the first time, or a vertex closed by someone else had a change within
+            its reach). */
         std::size_t verticesReopened{0};
-        /** \brief SRM with pruning: closed vertices whose watch set met a change and that were re-checked by casting
-            only the rays through the changed cells (verticesReopened of them were re-opened). */
+        /** \brief SRM with pruning: the vertices of verticesChecked that were closed at the start of the call. */
         std::size_t verticesRechecked{0};
         /** \brief SRM with pruning and ReopenPolicy::TrackGrid: cells found to have become Free or Unknown since
-            the previous call. */
+            the previous call (those that became Occupied are tracked too, but not counted here). */
         std::size_t changedCells{0};
         /** \brief Frontier cells found, including those of clusters below the minimum size [cells]. */
         std::size_t frontierCells{0};
@@ -192,40 +198,48 @@ namespace srm
         cells past it have not been seen. The cells a ray passes are the cells v "sees"; a vertex outside the grid
         or in a cell that is not Free sees nothing. Every frontier cell seen seeds a flood fill over neighbouring
         frontier cells (clusterConnectivity) that grows its whole cluster, including the cells no ray reaches.
-        Each cell's frontier test runs at most once per call (a per-cell stamp), and a cell already in a cluster
-        is never filled again, so clusters seen from several vertices are grown once.
+        The rays test each Free cell they pass for being a frontier cell; the classification into clusters runs at
+        most once per cell and call (a per-cell stamp), and a cell already in a cluster is never filled again, so
+        clusters seen from several vertices are grown once.
 
         N = FrontierOptions::rays, or ceil(2 pi scopeRadius / resolution) when 0: neighbouring rays are then at
         most one cell apart at the rim of the scope, so every cell within about scopeRadius - resolution of p
         that p can see through Free cells is crossed by a ray (checked by the tests on a free grid).
 
-        @par Pruning and re-opening
-        With pruning, a vertex whose rays reach no cell of a reported cluster (one of at least minClusterSize cells) is
-        closed (open = false) and skipped from then on, until a map change lets it see one. What a closed vertex sees,
-        the frontier cells among the cells its rays visit (its view) and the clusters they belong to, can change only
-        through a change of a cell in the view or next to it, or within two cells of one of the small clusters it sees:
-        a cell turning Unknown makes its Free neighbours frontier cells, a stopping cell turning Free lets a ray go on,
-        and a small cluster grows or merges only through a new frontier cell next to it, whose own change or its
-        neighbour's is within two cells of the cluster. A cell turning Occupied creates no frontier cell (it removes a
-        Free or an Unknown cell), only shortens rays and can only split clusters, so it is ignored. The detector thus
-        keeps, for each vertex it closed, the frontier cells it saw and a watch set of blocks of 4 x 4 cells: those
-        within one cell of the cells its rays visited and within two cells of the small clusters it sees (one bit per
-        block). When a cell in one of these blocks turned Free or Unknown, it re-checks the vertex: it classifies the
-        frontier cells it saw again (their clusters may have grown) and casts again only the rays that cross a changed
-        cell or a cell next to one (the other rays see what they saw), stopping at the first cell of a reported cluster.
-        Only then is the vertex re-opened (and checked in full by the same call); otherwise its watch set grows by what
-        these rays now reach. A vertex closed by anyone else (another detector, a loaded road map) is re-opened on a
-        change within scopeRadius + sqrt(2) resolution of it. The changes come from the grid itself
-        (ReopenPolicy::TrackGrid) or from notifyChanged() (Notified). The first call on a grid (or on a grid of another
-        geometry, or after reset()) re-opens every closed vertex. ReopenPolicy::Never re-opens nothing, ever (the
-        paper's rule). Hence, with TrackGrid, after every call a vertex is open exactly when its rays reach a cell of a
-        reported cluster, and pruning changes neither the clusters nor the gains, only the work. Use one pruned detector
-        per road map: what it keeps is per vertex id (memory: one bit per block and a few cells per closed vertex).
+        @par Pruning, kept views and re-opening
+        With pruning and ReopenPolicy::TrackGrid or Notified, the detector keeps, for each vertex it cast, its view:
+        per ray the distance at which it leaves the last cell it visited (the stopping cell included, its reach), the
+        frontier cells each ray passes (with the distance where it leaves them), their distinct set, and a watch set
+        of blocks of 4 x 4 cells (the blocks its rays visited and their eight neighbouring blocks, one bit per block).
+        What a ray sees depends only on the states of the cells it passes up to its stopping cell and on their
+        neighbours (the frontier test). So at each call, with the changes since the previous call gathered per block
+        (the box of the changed cells of each block), a vertex whose watch set meets no changed block keeps its view
+        as it is; otherwise, for each changed box grown by one cell that the watch set meets, the rays that enter the
+        box within their reach (angular range of the box, then a slab test per ray) are cast again from one cell
+        before the box (the cells before it are unchanged and have no changed neighbour; the resumed ray follows the
+        same line from a point on it), and their old frontier cells past that point are replaced. A vertex whose own
+        position is in such a box, or whose cell was not Free, is cast again in full. Then, at every call, the
+        distinct frontier cells of every view are classified again (growing their clusters whole, once per call):
+        the gain, the open flag (open exactly when one of them is in a reported cluster, one of at least
+        minClusterSize cells) and the clusters' vertices follow, so a cluster that grew elsewhere past the minimum
+        size re-opens the vertices that see it. Closed vertices skip the blocks whose changes only turned cells
+        Occupied (such a change can only shorten rays and remove frontier cells, never let a vertex see more): their
+        view is then a superset of what they see, and when that superset meets a reported cluster, the vertex is cast
+        again in full before being re-opened. Hence, with TrackGrid, after every call a vertex is open exactly when
+        its rays reach a cell of a reported cluster, and pruning changes neither the clusters nor the gains, only the
+        work (up to rounding in the resumed rays at exact cell corners). A vertex closed by anyone else (another
+        detector, a loaded road map, or the caller) is re-opened on the first call and on a change within
+        scopeRadius + sqrt(2) resolution of it; a vertex whose position changed is cast anew. The first call on a
+        grid (or on a grid of another geometry, or after reset()) casts every vertex in full and re-opens every
+        closed one. With ReopenPolicy::Never no views are kept: the open vertices are cast in full at every call and
+        a closed vertex is never re-opened (the paper's rule). Use one pruned detector per road map: what it keeps is
+        per vertex id (memory per vertex: 4 bytes per ray, 12 bytes per frontier cell seen per ray, one bit per
+        block).
 
         @par Information gain
-        The information gain of a checked vertex is the number of distinct frontier cells its rays reach that
-        belong to reported clusters (at least minClusterSize cells): the frontier cells visible from the vertex
-        within the scope. It is 0 for a closed vertex.
+        The information gain of a vertex is the number of distinct frontier cells its rays reach that belong to
+        reported clusters (at least minClusterSize cells): the frontier cells visible from the vertex within the
+        scope. It is 0 for a closed vertex (it sees none, or is skipped: closed by someone else, or Never).
 
         @par External documentation
         X. Wang, Z. Zhu, Y. Li, M. Q.-H. Meng, C. W. de Silva: SRM: An Efficient Framework for Autonomous

@@ -91,6 +91,11 @@ namespace srm
         double yaw{0.0};
         /** \brief Length of each ray [m]. */
         double maxRange{8.0};
+        /** \brief Count a cell whose expected entropy reduction is negative as 0. Near the clamping bounds of the
+            sensor model one more observation of a well-known cell raises its expected entropy a little, so without
+            the clamp a place seeing much known space scores below zero whatever unknown space it also sees. The
+            exploration loop ranks targets with the clamp (as PathReward does by default). */
+        bool clampNegative{false};
     };
 
     /** \brief The occupancy grid map M_o of the paper: log-odds per cell, updated by laser scans, with its

@@ -262,6 +262,10 @@ namespace srm
         /** \brief Dijkstra (boost::dijkstra_shortest_paths) on the edge costs, skipping Invalid edges, without any
             validation (reference for tests). \throw InvalidArgument when start or goal is not a vertex. */
         std::optional<RoadMapPath> dijkstra(std::size_t start, std::size_t goal) const;
+        /** \brief Single-source Dijkstra on the edge costs, skipping Invalid edges: the cost from \a source to every
+            vertex (infinity when unreachable), and optionally each vertex's predecessor (itself when unreached or
+            the source). \throw InvalidArgument when \a source is not a vertex. */
+        std::vector<double> distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors = nullptr) const;
 
         /** \brief Beyond the paper: when lazy validation in findPath() deletes an edge whose two ends are then no longer
             connected (G is a tree under Alg. 1, so every deletion splits it), join the two parts again by the

@@ -172,6 +172,10 @@ namespace srm::evaluation
         /** \brief The last scan taken (empty ranges before the first step). */
         const LaserScan &lastScan() const;
 
+        /** \brief What integrating the last scan changed (OccupancyGrid::integrateScan()'s ScanUpdate: its changed
+            cells can be passed to a frontier detector's notifyChanged()); empty before the first step. */
+        const ScanUpdate &lastUpdate() const;
+
         /** \brief Counters of every growth step so far, summed (rootAdded: the root has been added). */
         const GrowthStats &growthTotals() const;
 

@@ -51,6 +51,18 @@ namespace srm
             /** \brief When > 0, the input is first subdivided (subdividePath()) so that no segment is longer [m]:
                 more via-points, hence more mixture components, for sparse paths with long edges. */
             double maxSegmentLength{0.0};
+            /** \brief Sweeps of the collision-checked relaxation that places the mixture's initial means, >= 0; 0 starts
+                them at the input's via-points. A sweep moves every interior via-point halfway to the midpoint of its
+                neighbours when the point and its two segments stay valid (each move shortens the path and flattens
+                its turns). Sparse road-map paths zigzag and often violate the turning limit themselves: sampled
+                around the input, nearly every candidate is then rejected (turning limit, or longer than l(P_hat),
+                since isotropic noise lengthens a polyline). Started from the relaxed via-points (same count, one
+                component each) the candidates have length to spare for information. The relaxed path is itself a
+                candidate (accepted when it satisfies the constraints). Measured by bench_path_optimization (60
+                road-map paths on the four test maps, lambda 0.2 /m): half the inputs exceed the turning limit; with
+                0 sweeps CEM accepted no candidate at all on 17 of them and improved 43/60 inputs, with 30 sweeps it
+                improves 60/60 and its median reward C goes from -25.9 to -54.9 bits (the shortest path: -40.2). */
+            unsigned int relaxationSweeps{30};
             /** \brief How candidates are ranked. The best candidate of every iteration is then evaluated exactly,
                 and only exact rewards decide what is returned. */
             Evaluation evaluation{Evaluation::Fast};
@@ -75,7 +87,8 @@ namespace srm
 
            The path is parameterised by its interior via-points (start and goal stay fixed). The sampling density
            is a Gaussian mixture with one component per via-point of P_hat: a 2D Gaussian (mean, covariance) for
-           each interior via-point, initially centred on it. Every iteration draws candidates (one point from each
+           each interior via-point, initially centred on it, or on its place on the input after a collision-checked
+           relaxation (CEMOptions::relaxationSweeps, the default) that shortens the path and flattens its turns. Every iteration draws candidates (one point from each
            component), rejects those that violate a constraint, ranks the others by their reward, takes the best
            rho-quantile as elites, refits each component's mean and covariance to the elites (maximum likelihood,
            the paper's update of theta), blends with the previous parameters by the smoothing factor, and floors

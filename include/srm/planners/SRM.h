@@ -51,7 +51,8 @@ namespace srm
            checker. States are read and written as (x, y) for RealVectorStateSpace (dimension >= 2) and
            SE2StateSpace (yaw ignored: road-map states get yaw 0, the start and goal states keep theirs).
 
-           Edge costs are the optimization objective's motion costs (path length by default); the objective must
+           Edge costs are the optimization objective's motion costs (path length by default), on a given road map too
+           (its costs are recomputed at setup() and clear(), RoadMap::setEdgeCost()); the objective must
            give non-negative costs. A* uses the Euclidean heuristic with the path-length objective, Dijkstra
            (heuristic 0) with any other.
 

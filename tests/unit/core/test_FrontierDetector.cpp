@@ -960,9 +960,11 @@ namespace
             const auto freeCells = cellsIn(grid, CellState::Free);
             if (policy == ReopenPolicy::Notified)
             {
+                // Every change, as ScanUpdate::changedCells reports them (cells turning Occupied included: they
+                // shorten the rays of open vertices and so change their gains).
                 Index lo(g.width, g.height), hi(-1, -1);
                 for (std::size_t i = 0; i < g.cellCount(); ++i)
-                    if (grid.state(i) != before[i] && grid.state(i) != CellState::Occupied)
+                    if (grid.state(i) != before[i])
                     {
                         lo = lo.min(g.fromLinear(i));
                         hi = hi.max(g.fromLinear(i));

@@ -319,6 +319,23 @@ TEST(OccupancyGrid, InformationGainFallsAfterScanningThere)
     const double after = grid.informationGain(x, rays);
     EXPECT_LT(after, 0.9 * before);
     EXPECT_EQ(grid.informationGain(Position(100.0, 100.0), rays), 0.0);  // outside the grid
+
+    // Scanned many times, the cells sit at the clamping bound: one more observation raises their expected entropy,
+    // so the plain gain turns negative; the clamped gain counts those cells as 0 and the unknown rim beyond the
+    // scanned disc alone.
+    for (int k = 0; k < 30; ++k)
+        grid.integrateScan(s);
+    srm::GainRays longer = rays;
+    longer.maxRange = 2.5;
+    EXPECT_LT(grid.informationGain(x, rays), 0.0);
+    srm::GainRays clamped = longer;
+    clamped.clampNegative = true;
+    const double rim = grid.informationGain(x, clamped);
+    EXPECT_GT(rim, 0.0);
+    EXPECT_GT(rim, grid.informationGain(x, longer));
+    clamped.maxRange = 2.0;
+    EXPECT_GE(grid.informationGain(x, clamped), 0.0);
+    EXPECT_LT(grid.informationGain(x, clamped), 0.05 * before);
 }
 
 TEST(OccupancyGrid, FromMapSetsKnownCells)

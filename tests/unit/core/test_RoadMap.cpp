@@ -437,6 +437,14 @@ TEST(RoadMap, AStarMatchesDijkstraOnRandomGeometricGraphs)
             const std::size_t s = pick(gen), t = pick(gen);
             const auto reference = map.dijkstra(s, t);
             const auto astar = map.findPath(s, t, SegmentChecker());
+            // Single-source distances agree with the pair query.
+            const std::vector<double> all = map.distancesFrom(s);
+            ASSERT_EQ(all.size(), map.vertexCount());
+            EXPECT_EQ(std::isfinite(all[t]), reference.has_value());
+            if (reference)
+            {
+                EXPECT_NEAR(all[t], reference->cost, 1e-9);
+            }
             const auto astarChecked = map.findPath(s, t, [](const Position &, const Position &) { return true; });
             ASSERT_EQ(reference.has_value(), astar.has_value()) << s << " -> " << t;
             ASSERT_EQ(reference.has_value(), astarChecked.has_value());

@@ -210,6 +210,43 @@ TEST(CEMPathOptimizer, NeverWorseOnPartialMapPaths)
     }
 }
 
+TEST(CEMPathOptimizer, RelaxationRecoversFromAnInputBeyondTheTurningLimit)
+{
+    // A road-map-like path with via-points 0.5 m apart that runs 2 m down the corridor, doubles back onto a parallel
+    // line (two turns of about 141 degrees, beyond the 135 degree limit) and goes on to the end. Sampled around the
+    // input, a candidate must straighten both corners at once within l(P_hat); started from the relaxed via-points
+    // (CEMOptions::relaxationSweeps), more candidates are feasible and the result is better.
+    const Scenario s(corridorWithOpenings());
+    std::vector<Position> input;
+    for (double x = 1.0; x <= 3.0 + 1e-9; x += 0.5)
+        input.emplace_back(x, 3.8);
+    for (double x = 2.5; x <= 15.0 + 1e-9; x += 0.5)
+        input.emplace_back(x, 4.2);
+    ASSERT_GT(PathConstraints::maxTurningAngle(input), CEMOptions().maxTurningAngle);
+    auto run = [&](unsigned int sweeps)
+    {
+        CEMOptions o = quickOptions();
+        o.relaxationSweeps = sweeps;
+        og::PathGeometric path = s.path(input);
+        const PathOptimizationResult r = CEMPathOptimizer(s.si(), s.reward, o).optimize(path, 10.0);
+        return std::make_pair(r, srm::planners::pathPositions(path));
+    };
+    const auto [plain, plainPath] = run(0);
+    const auto [relaxed, relaxedPath] = run(30);
+    std::printf("[ turning ] accepted without relaxation %zu (improved %d), with %zu (improved %d): C %.2f -> %.2f\n",
+                plain.samplesAccepted, plain.improved, relaxed.samplesAccepted, relaxed.improved, relaxed.input.reward,
+                relaxed.output.reward);
+    EXPECT_GT(relaxed.samplesAccepted, plain.samplesAccepted);
+    EXPECT_LT(relaxed.output.reward, plain.output.reward);
+    ASSERT_TRUE(relaxed.improved);
+    EXPECT_LT(relaxed.output.reward, relaxed.input.reward);
+    EXPECT_LE(relaxed.output.length, relaxed.lengthBound * (1 + 1e-12));
+    EXPECT_LE(PathConstraints::maxTurningAngle(relaxedPath), CEMOptions().maxTurningAngle + 1e-9);
+    EXPECT_EQ(s.invalidSamples(s.path(relaxedPath)), 0u);
+    EXPECT_EQ(relaxedPath.front(), input.front());
+    EXPECT_EQ(relaxedPath.back(), input.back());
+}
+
 TEST(CEMPathOptimizer, SameSeedSamePath)
 {
     const Scenario s(corridorWithOpenings());

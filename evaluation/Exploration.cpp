@@ -1,0 +1,1412 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+#include "srm/evaluation/Exploration.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <queue>
+#include <set>
+#include <sstream>
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "srm/DistanceField.h"
+#include "srm/Exceptions.h"
+#include "srm/Image.h"
+#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/Render.h"
+#include "srm/optimization/CEMPathOptimizer.h"
+#include "srm/optimization/PathReward.h"
+#include "srm/planners/ExplorationStrategy.h"
+#include "srm/planners/GridSetup.h"
+#include "srm/planners/SRM.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace srm
+{
+    namespace evaluation
+    {
+        namespace
+        {
+            using Clock = std::chrono::steady_clock;
+
+            double seconds(Clock::time_point since)
+            {
+                return std::chrono::duration<double>(Clock::now() - since).count();
+            }
+
+            std::string num(double v)
+            {
+                char buffer[64];
+                std::snprintf(buffer, sizeof buffer, "%.17g", v);
+                return buffer;
+            }
+
+            void requirePositive(double v, const char *field)
+            {
+                if (!(v > 0.0) || !std::isfinite(v))
+                    throw InvalidArgument(std::string(field) + " must be finite and > 0, got " + num(v));
+            }
+
+            void requireNonNegative(double v, const char *field)
+            {
+                if (!(v >= 0.0) || !std::isfinite(v))
+                    throw InvalidArgument(std::string(field) + " must be finite and >= 0, got " + num(v));
+            }
+
+            double wrapAngle(double a)
+            {
+                while (a > M_PI)
+                    a -= 2.0 * M_PI;
+                while (a < -M_PI)
+                    a += 2.0 * M_PI;
+                return a;
+            }
+
+            /** A sampler of the plane whose generator is seeded (OMPL's default samplers take seeds from the
+                process-wide sequence, so two runs in one process would differ). */
+            class SeededRealVectorSampler : public ob::RealVectorStateSampler
+            {
+            public:
+                SeededRealVectorSampler(const ob::StateSpace *space, std::uint_fast32_t seed)
+                  : ob::RealVectorStateSampler(space)
+                {
+                    rng_.setLocalSeed(seed);
+                }
+            };
+
+            class SeededRRTstar : public og::RRTstar
+            {
+            public:
+                SeededRRTstar(const ob::SpaceInformationPtr &si, std::uint_fast32_t seed) : og::RRTstar(si)
+                {
+                    rng_.setLocalSeed(seed);
+                }
+            };
+
+            class SeededRRTConnect : public og::RRTConnect
+            {
+            public:
+                SeededRRTConnect(const ob::SpaceInformationPtr &si, std::uint_fast32_t seed) : og::RRTConnect(si)
+                {
+                    rng_.setLocalSeed(seed);
+                }
+            };
+
+            constexpr std::uint8_t kUnknown = 0, kFree = 1, kOccupied = 2;
+
+            std::uint8_t code(CellState s)
+            {
+                return s == CellState::Free ? kFree : (s == CellState::Occupied ? kOccupied : kUnknown);
+            }
+        }  // namespace
+
+        void RobotModel::validate() const
+        {
+            requirePositive(radius, "RobotModel.radius [m]");
+            requirePositive(maxSpeed, "RobotModel.maxSpeed [m/s]");
+            requirePositive(maxTurnRate, "RobotModel.maxTurnRate [rad/s]");
+            requirePositive(scanRate, "RobotModel.scanRate [Hz]");
+        }
+
+        void ExplorationOptions::validate() const
+        {
+            robot.validate();
+            laser.validate();
+            frontier.validate();
+            roadMap.validate();
+            requireNonNegative(growthMargin, "ExplorationOptions.growthMargin [m]");
+            requireNonNegative(planningMargin, "ExplorationOptions.planningMargin [m]");
+            if (!(misclassificationRate >= 0.0 && misclassificationRate <= 1.0))
+                throw InvalidArgument("ExplorationOptions.misclassificationRate must be in [0, 1], got " +
+                                      num(misclassificationRate));
+            requirePositive(planningTime, "ExplorationOptions.planningTime [s]");
+            if (plannerIterations < 1)
+                throw InvalidArgument("ExplorationOptions.plannerIterations must be >= 1, got 0");
+            if (cemIterations < 1)
+                throw InvalidArgument("ExplorationOptions.cemIterations must be >= 1, got 0");
+            if (cemSamples < 2)
+                throw InvalidArgument("ExplorationOptions.cemSamples must be >= 2, got " + std::to_string(cemSamples));
+            requirePositive(optimizationTime, "ExplorationOptions.optimizationTime [s]");
+            requireNonNegative(lambda, "ExplorationOptions.lambda [1/m]");
+            requireNonNegative(blacklistRadius, "ExplorationOptions.blacklistRadius [m]");
+            if (maxAttempts < 1)
+                throw InvalidArgument("ExplorationOptions.maxAttempts must be >= 1, got 0");
+            if (stuckDecisions < 1)
+                throw InvalidArgument("ExplorationOptions.stuckDecisions must be >= 1, got 0");
+            requirePositive(missionTimeLimit, "ExplorationOptions.missionTimeLimit [s]");
+            if (maxDecisions < 1)
+                throw InvalidArgument("ExplorationOptions.maxDecisions must be >= 1, got 0");
+            static const std::set<std::string> planners{"", "srm", "grid", "rrtstar", "rrtconnect", "prmstar"};
+            if (planners.count(planner) == 0)
+                throw InvalidArgument("ExplorationOptions.planner: unknown planner '" + planner +
+                                      "' (known: srm, grid, rrtstar, rrtconnect, prmstar)");
+            if (!labeller.empty() && labeller != "ground-truth" && labeller != "geometric")
+                throw InvalidArgument("ExplorationOptions.labeller: unknown labeller '" + labeller +
+                                      "' (known: ground-truth, geometric)");
+            if (start && (!std::isfinite(start->x) || !std::isfinite(start->y) || !std::isfinite(start->yaw)))
+                throw InvalidArgument("ExplorationOptions.start must be finite, got (" + num(start->x) + ", " +
+                                      num(start->y) + ", " + num(start->yaw) + ")");
+        }
+
+        Pose2D defaultStart(const World &world, double robotRadius)
+        {
+            const GridGeometry &g = world.geometry();
+            const std::size_t n = g.cellCount();
+            std::vector<std::uint8_t> fits(n, 0);
+            for (int y = 0; y < g.height; ++y)
+                for (int x = 0; x < g.width; ++x)
+                    fits[g.linear(Index(x, y))] = world.discFits(g.cellCenter(Index(x, y)), robotRadius) ? 1 : 0;
+            // Largest 8-connected component of the cells where the robot fits.
+            std::vector<int> component(n, -1);
+            int best = -1;
+            std::size_t bestSize = 0;
+            std::vector<std::vector<std::size_t>> members;
+            for (std::size_t s = 0; s < n; ++s)
+            {
+                if (!fits[s] || component[s] >= 0)
+                    continue;
+                const int id = static_cast<int>(members.size());
+                members.emplace_back();
+                std::queue<std::size_t> queue;
+                queue.push(s);
+                component[s] = id;
+                while (!queue.empty())
+                {
+                    const std::size_t c = queue.front();
+                    queue.pop();
+                    members.back().push_back(c);
+                    const Index ci = g.fromLinear(c);
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dx = -1; dx <= 1; ++dx)
+                        {
+                            const Index m(ci.x() + dx, ci.y() + dy);
+                            if (!g.contains(m))
+                                continue;
+                            const std::size_t l = g.linear(m);
+                            if (fits[l] && component[l] < 0)
+                            {
+                                component[l] = id;
+                                queue.push(l);
+                            }
+                        }
+                }
+                if (members.back().size() > bestSize)
+                {
+                    bestSize = members.back().size();
+                    best = id;
+                }
+            }
+            if (best < 0)
+                throw InvalidArgument("defaultStart: a robot of radius " + num(robotRadius) +
+                                      " m fits nowhere in world '" + world.name() + "'");
+            Position centre(0.0, 0.0);
+            for (const std::size_t c : members[static_cast<std::size_t>(best)])
+                centre += g.cellCenter(g.fromLinear(c));
+            centre /= static_cast<double>(bestSize);
+            std::size_t chosen = members[static_cast<std::size_t>(best)].front();
+            double bestDistance = std::numeric_limits<double>::infinity();
+            for (const std::size_t c : members[static_cast<std::size_t>(best)])
+            {
+                const double d = (g.cellCenter(g.fromLinear(c)) - centre).squaredNorm();
+                if (d < bestDistance - 1e-12 || (std::abs(d - bestDistance) <= 1e-12 && c < chosen))
+                {
+                    bestDistance = d;
+                    chosen = c;
+                }
+            }
+            const Position p = g.cellCenter(g.fromLinear(chosen));
+            return Pose2D{p.x(), p.y(), 0.0};
+        }
+
+        struct Exploration::Impl
+        {
+            struct Goal
+            {
+                Position position{0.0, 0.0};
+                unsigned int attempts{0};
+                bool blacklisted{false};
+            };
+
+            const World *world;
+            ExplorationOptions options;
+            std::unique_ptr<planners::ExplorationStrategy> strategy;
+            std::string plannerName;
+            bool optimize{false};
+            double execRadius{0.0};
+            double planRadius{0.0};
+
+            Laser laser;
+            ompl::RNG rng;
+            OccupancyGrid grid;
+            DistanceField field;
+            SegmentChecker growCheck;
+            RoadMap roadMap;
+            SemanticMap semantic;
+            std::unique_ptr<FrontierDetector> detector;
+            og::SimpleSetupPtr planSetup;
+            og::SimpleSetupPtr execSetup;
+            std::shared_ptr<planners::SRM> srmPlanner;
+            std::uint_fast32_t samplerSeed{0};
+
+            std::vector<std::uint8_t> reachable;
+            std::size_t reachableCount{0};
+            std::size_t reachableSeen{0};
+            std::vector<std::uint8_t> states;
+            std::size_t knownCells{0};
+            std::set<int> rooms;
+            bool newRoom{false};
+
+            Pose2D pose;
+            double travelTime{0.0};
+            double pathLength{0.0};
+            double computeTime{0.0};
+            double mappingTime{0.0};
+            double sinceScan{0.0};
+            std::vector<Position> path;
+            std::size_t nextWaypoint{0};
+            Position targetGoal{0.0, 0.0};
+            double targetGain{0.0};
+            FrontierResult frontiers;
+            std::vector<Goal> goals;
+            unsigned int noProgress{0};
+            bool ended{false};
+            Clock::time_point started;
+
+            // Grid Dijkstra from the robot (planners other than srm).
+            std::vector<double> gridDistance;
+            std::vector<std::size_t> gridParent;
+
+            ExplorationResult result;
+
+            Impl(const World &w, const ExplorationOptions &o)
+              : world(&w)
+              , options(validated(o))
+              , strategy(planners::createStrategy(o.strategy))
+              , laser(o.laser, o.seed)
+              , rng(o.seed * 2654435761u + 97u)
+              , grid(w.geometry(), o.sensorModel)
+              , field(w.geometry(), 1.0)
+              , semantic(makeLabeller(w, o))
+            {
+                plannerName = options.planner.empty() ? defaultPlanner(*strategy) : options.planner;
+                optimize = options.optimize.value_or(strategy->defaultOptimize());
+                const double res = w.geometry().resolution;
+                // The grid checkers measure clearance between cell centres; half a cell diagonal more makes the
+                // disc clear of the obstacle cells' squares (what World::discFits() checks), and the planner keeps
+                // planningMargin more, so that range noise thickening a wall a little later does not invalidate the
+                // path being followed.
+                execRadius = options.robot.radius + 0.5 * std::sqrt(2.0) * res;
+                planRadius = execRadius + options.planningMargin;
+                field = DistanceField(w.geometry(), std::max(1.0, planRadius + 2.0 * res));
+                growCheck = makeGridSegmentChecker(grid, field, planRadius + options.growthMargin);
+                detector = createFrontierDetector(options.frontierMethod, options.frontier);
+                planSetup = planners::makeGridSetup(grid, field, planRadius);
+                execSetup = planners::makeGridSetup(grid, field, execRadius);
+                samplerSeed = static_cast<std::uint_fast32_t>(options.seed * 7919u + 13u);
+                planSetup->getStateSpace()->setStateSamplerAllocator(
+                    [this](const ob::StateSpace *space) -> ob::StateSamplerPtr
+                    { return std::make_shared<SeededRealVectorSampler>(space, ++samplerSeed); });
+                srmPlanner = std::make_shared<planners::SRM>(planSetup->getSpaceInformation());
+                srmPlanner->setQueryConnections(5);
+
+                const Pose2D start = options.start ? *options.start :
+                                                     (w.start() ? *w.start() : defaultStart(w, options.robot.radius));
+                const Position sp(start.x, start.y);
+                if (!w.geometry().worldToCell(sp))
+                    throw InvalidArgument("start (" + num(start.x) + ", " + num(start.y) + ") is outside the map '" +
+                                          w.name() + "'");
+                if (!w.discFits(sp, options.robot.radius))
+                    throw InvalidArgument("start (" + num(start.x) + ", " + num(start.y) +
+                                          "): a robot of radius " + num(options.robot.radius) +
+                                          " m does not fit there in map '" + w.name() + "' (inside or touching a wall)");
+                pose = start;
+                reachable = reachableFreeCells(w, sp, options.robot.radius);
+                for (const std::uint8_t r : reachable)
+                    reachableCount += r;
+                states.assign(w.geometry().cellCount(), kUnknown);
+
+                auto &m = result.metrics;
+                m.strategy = strategy->name();
+                m.planner = plannerName;
+                m.labeller = semantic.labeller().name();
+                m.map = w.name();
+                m.seed = options.seed;
+                m.optimize = optimize;
+                m.reachableFreeArea = static_cast<double>(reachableCount) * w.geometry().cellArea();
+                started = Clock::now();
+                scan();
+            }
+
+            static ExplorationOptions validated(const ExplorationOptions &o)
+            {
+                o.validate();
+                return o;
+            }
+
+            static std::string defaultPlanner(const planners::ExplorationStrategy &s)
+            {
+                if (s.name() == "srm")
+                    return "srm";
+                if (s.name() == "combined")
+                    return "rrtstar";
+                return "grid";
+            }
+
+            static std::unique_ptr<SemanticLabeller> makeLabeller(const World &w, const ExplorationOptions &o)
+            {
+                const std::string kind = o.labeller.empty() ? (w.labels() ? "ground-truth" : "geometric") : o.labeller;
+                if (kind == "ground-truth")
+                {
+                    if (!w.labels())
+                        throw InvalidArgument("labeller 'ground-truth' needs a world with a label layer; map '" +
+                                              w.name() + "' has none (use the geometric labeller)");
+                    return std::make_unique<GroundTruthLabeller>(*w.labels(), o.misclassificationRate,
+                                                                 static_cast<std::uint_fast32_t>(o.seed + 17u));
+                }
+                return std::make_unique<GeometricLabeller>();
+            }
+
+            Position position() const
+            {
+                return Position(pose.x, pose.y);
+            }
+
+            double missionTime() const
+            {
+                return travelTime + (options.countComputeTime ? computeTime : 0.0);
+            }
+
+            double coverage() const
+            {
+                return reachableCount == 0 ? 0.0 : static_cast<double>(reachableSeen) / static_cast<double>(reachableCount);
+            }
+
+            // ---- sensing --------------------------------------------------------------------------------------
+
+            void scan()
+            {
+                const auto t0 = Clock::now();
+                const LaserScan s = laser.scan(*world, pose);
+                const ScanUpdate update = grid.integrateScan(s);
+                if (update.obstacleChanges > 0)
+                    field.update([this](const Index &c) { return grid.state(c) == CellState::Occupied; },
+                                 update.obstacleMin, update.obstacleMax);
+                for (const std::uint32_t c : update.changedCells)
+                {
+                    const std::uint8_t now = code(grid.state(grid.geometry().fromLinear(c)));
+                    const std::uint8_t before = states[c];
+                    if (before == now)
+                        continue;
+                    if (before == kUnknown)
+                        ++knownCells;
+                    if (now == kUnknown)
+                        --knownCells;
+                    if (reachable[c])
+                    {
+                        if (before == kUnknown)
+                            ++reachableSeen;
+                        if (now == kUnknown)
+                            --reachableSeen;
+                    }
+                    states[c] = now;
+                }
+                roadMap.grow(s, growCheck, [this] { return rng.uniform01(); }, options.roadMap, EdgeValidity::Unchecked);
+                semantic.update(grid, roadMap);
+                for (std::size_t v = 0; v < roadMap.vertexCount(); ++v)
+                {
+                    const RoadMapVertex &vx = roadMap.vertex(v);
+                    if (vx.roomId > 0 && vx.label == PlaceType::Room && rooms.insert(vx.roomId).second)
+                        newRoom = true;
+                }
+                mappingTime += seconds(t0);
+                ++result.metrics.scans;
+                record();
+            }
+
+            void record()
+            {
+                ExplorationSample sample;
+                sample.missionTime = missionTime();
+                sample.travelTime = travelTime;
+                sample.pathLength = pathLength;
+                sample.entropy = grid.entropy();
+                sample.exploredArea = static_cast<double>(knownCells) * grid.geometry().cellArea();
+                sample.coverage = coverage();
+                result.timeSeries.push_back(sample);
+                result.trajectory.push_back({travelTime, pose});
+            }
+
+            // ---- candidates -----------------------------------------------------------------------------------
+
+            bool fitsForPlanning(const Position &p) const
+            {
+                const ob::ScopedState<> st =
+                    planners::toState(planSetup->getStateSpace(), p);
+                return planSetup->getSpaceInformation()->isValid(st.get());
+            }
+
+            /** Dijkstra over Free cells (and the robot's own cell) whose clearance admits the planning radius. */
+            void computeGridDistances()
+            {
+                const GridGeometry &g = grid.geometry();
+                const std::size_t n = g.cellCount();
+                gridDistance.assign(n, std::numeric_limits<double>::infinity());
+                gridParent.assign(n, std::numeric_limits<std::size_t>::max());
+                const auto startCell = g.worldToCell(position());
+                if (!startCell)
+                    return;
+                const std::size_t s = g.linear(*startCell);
+                using Item = std::pair<double, std::size_t>;
+                std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+                gridDistance[s] = 0.0;
+                gridParent[s] = s;
+                open.emplace(0.0, s);
+                const double res = g.resolution;
+                auto passable = [&](const Index &c)
+                { return grid.state(c) == CellState::Free && field.distance(c) >= planRadius; };
+                while (!open.empty())
+                {
+                    const auto [d, c] = open.top();
+                    open.pop();
+                    if (d > gridDistance[c])
+                        continue;
+                    const Index ci = g.fromLinear(c);
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dx = -1; dx <= 1; ++dx)
+                        {
+                            if (dx == 0 && dy == 0)
+                                continue;
+                            const Index m(ci.x() + dx, ci.y() + dy);
+                            if (!g.contains(m) || !passable(m))
+                                continue;
+                            if (dx != 0 && dy != 0 &&
+                                (!passable(Index(ci.x() + dx, ci.y())) || !passable(Index(ci.x(), ci.y() + dy))))
+                                continue;  // no corner cutting
+                            const double nd = d + res * (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0);
+                            const std::size_t l = g.linear(m);
+                            if (nd < gridDistance[l])
+                            {
+                                gridDistance[l] = nd;
+                                gridParent[l] = c;
+                                open.emplace(nd, l);
+                            }
+                        }
+                }
+            }
+
+            bool isBlacklisted(const Position &p) const
+            {
+                for (const Goal &g : goals)
+                    if (g.blacklisted && (g.position - p).norm() <= options.blacklistRadius)
+                        return true;
+                return false;
+            }
+
+            Goal &goalEntry(const Position &p)
+            {
+                for (Goal &g : goals)
+                    if ((g.position - p).norm() <= options.blacklistRadius)
+                        return g;
+                goals.push_back(Goal{p, 0, false});
+                return goals.back();
+            }
+
+            std::vector<planners::TargetCandidate> candidates(std::vector<double> &vertexDistance)
+            {
+                std::vector<planners::TargetCandidate> out;
+                const GridGeometry &g = grid.geometry();
+                const GainRays rays = gainRays();
+                const bool onGraph = plannerName == "srm";
+                std::optional<std::size_t> robotVertex;
+                if (onGraph)
+                {
+                    // Distances on G from the vertex nearest to the robot that a free motion reaches.
+                    const ob::ScopedState<> from = planners::toState(planSetup->getStateSpace(), position());
+                    for (const std::size_t v : roadMap.nearestK(position(), 5))
+                    {
+                        const ob::ScopedState<> to =
+                            planners::toState(planSetup->getStateSpace(), roadMap.vertex(v).position);
+                        if (execSetup->getSpaceInformation()->checkMotion(from.get(), to.get()))
+                        {
+                            robotVertex = v;
+                            break;
+                        }
+                    }
+                    if (!robotVertex)
+                        robotVertex = roadMap.nearest(position());
+                    if (!robotVertex)
+                        return out;
+                    vertexDistance = roadMap.distancesFrom(*robotVertex);
+                    const double offset = (roadMap.vertex(*robotVertex).position - position()).norm();
+                    for (double &d : vertexDistance)
+                        d += offset;
+                }
+                else
+                    computeGridDistances();
+
+                for (std::size_t i = 0; i < frontiers.clusters.size(); ++i)
+                {
+                    const FrontierCluster &cluster = frontiers.clusters[i];
+                    planners::TargetCandidate c;
+                    c.cluster = i;
+                    c.frontierCells = cluster.size();
+                    double best = std::numeric_limits<double>::infinity();
+                    if (onGraph)
+                    {
+                        // The goal is the vertex seeing the cluster that is nearest to its cells (a scan there
+                        // reveals what lies behind the frontier); of those within 0.3 m of the nearest, the one
+                        // nearest to the robot on G.
+                        std::vector<std::size_t> seeing = cluster.vertices;
+                        if (seeing.empty())
+                            seeing = roadMap.nearestK(cluster.centroid, 8);
+                        std::vector<std::pair<double, std::size_t>> near;
+                        const std::size_t stride = std::max<std::size_t>(1, cluster.cells.size() / 64);
+                        for (const std::size_t v : seeing)
+                        {
+                            if (v >= vertexDistance.size() || !std::isfinite(vertexDistance[v]))
+                                continue;
+                            const Position p = roadMap.vertex(v).position;
+                            if (isBlacklisted(p) || !fitsForPlanning(p))
+                                continue;
+                            double df = std::numeric_limits<double>::infinity();
+                            for (std::size_t k = 0; k < cluster.cells.size(); k += stride)
+                                df = std::min(df, (g.cellCenter(cluster.cells[k]) - p).norm());
+                            near.emplace_back(df, v);
+                        }
+                        if (!near.empty())
+                        {
+                            const double nearest = std::min_element(near.begin(), near.end())->first;
+                            for (const auto &[df, v] : near)
+                                if (df <= nearest + 0.3 && vertexDistance[v] < best)
+                                {
+                                    best = vertexDistance[v];
+                                    c.vertex = v;
+                                    c.position = roadMap.vertex(v).position;
+                                }
+                        }
+                    }
+                    else
+                    {
+                        for (const Index &cell : cluster.cells)
+                        {
+                            const std::size_t l = g.linear(cell);
+                            if (!(gridDistance[l] < best))
+                                continue;
+                            const Position p = g.cellCenter(cell);
+                            if (isBlacklisted(p))
+                                continue;
+                            best = gridDistance[l];
+                            c.position = p;
+                        }
+                    }
+                    if (!std::isfinite(best))
+                        continue;
+                    c.distance = best;
+                    c.information = grid.informationGain(c.position, rays);
+                    c.label = semantic.labelOf(cluster, g);
+                    out.push_back(c);
+                }
+                return out;
+            }
+
+            // ---- planning -------------------------------------------------------------------------------------
+
+            /** The path from the robot to \a goal with the configured planner, or nothing. */
+            std::optional<std::vector<Position>> plan(const planners::TargetCandidate &target)
+            {
+                const Position from = position();
+                if (plannerName == "grid")
+                    return gridPath(target.position);
+                auto &ss = *planSetup;
+                const auto space = ss.getStateSpace();
+                ss.clear();
+                if (plannerName == "srm")
+                {
+                    srmPlanner->setRoadMap(roadMap);
+                    ss.setPlanner(srmPlanner);
+                }
+                else if (plannerName == "rrtstar")
+                    ss.setPlanner(std::make_shared<SeededRRTstar>(ss.getSpaceInformation(), ++samplerSeed));
+                else if (plannerName == "rrtconnect")
+                    ss.setPlanner(std::make_shared<SeededRRTConnect>(ss.getSpaceInformation(), ++samplerSeed));
+                else
+                    ss.setPlanner(std::make_shared<og::PRMstar>(ss.getSpaceInformation()));
+                // The robot's own place may have become invalid for the (inflated) planning radius as walls grew
+                // in the map: start from the nearest valid place a free motion reaches.
+                Position start = from;
+                std::vector<Position> prefix;
+                if (!fitsForPlanning(from))
+                {
+                    const auto escape = escapePoint();
+                    if (!escape)
+                        return std::nullopt;
+                    start = *escape;
+                    prefix.push_back(from);
+                }
+                ss.setStartAndGoalStates(planners::toState(space, start), planners::toState(space, target.position));
+                std::size_t calls = 0;
+                const unsigned int iterations = options.plannerIterations;
+                const auto deadline = Clock::now() + std::chrono::duration<double>(options.planningTime);
+                const bool counted = plannerName != "srm" && plannerName != "prmstar";
+                const ob::PlannerTerminationCondition ptc(
+                    [&]
+                    {
+                        if (counted && ++calls > iterations)
+                            return true;
+                        return Clock::now() > deadline;
+                    });
+                const ob::PlannerStatus status = ss.solve(ptc);
+                if (plannerName == "srm")
+                    roadMap = srmPlanner->getRoadMap();  // keep the lazy repairs (and the query vertices)
+                if (status != ob::PlannerStatus::EXACT_SOLUTION || !ss.haveExactSolutionPath())
+                    return std::nullopt;
+                std::vector<Position> out = prefix;
+                for (const Position &p : planners::pathPositions(ss.getSolutionPath()))
+                    out.push_back(p);
+                // Every planner's path is shortcut the same way (road-map and RRT* paths zigzag); OMPL's own
+                // PathSimplifier draws from the process-wide seed sequence, which would break reproducibility.
+                return shortcut(out);
+            }
+
+            std::optional<Position> escapePoint() const
+            {
+                const GridGeometry &g = grid.geometry();
+                const auto cell = g.worldToCell(position());
+                if (!cell)
+                    return std::nullopt;
+                const int reach = static_cast<int>(std::ceil(0.6 / g.resolution));
+                std::optional<Position> best;
+                double bestDistance = std::numeric_limits<double>::infinity();
+                for (int dy = -reach; dy <= reach; ++dy)
+                    for (int dx = -reach; dx <= reach; ++dx)
+                    {
+                        const Index c(cell->x() + dx, cell->y() + dy);
+                        if (!g.contains(c) || grid.state(c) != CellState::Free)
+                            continue;
+                        const Position p = g.cellCenter(c);
+                        const double d = (p - position()).norm();
+                        if (d >= bestDistance || !fitsForPlanning(p))
+                            continue;
+                        if (!motionAllowed(position(), p))
+                            continue;
+                        bestDistance = d;
+                        best = p;
+                    }
+                return best;
+            }
+
+            std::optional<std::vector<Position>> gridPath(const Position &goal)
+            {
+                const GridGeometry &g = grid.geometry();
+                const auto gc = g.worldToCell(goal);
+                if (!gc || gridDistance.empty() || !std::isfinite(gridDistance[g.linear(*gc)]))
+                    return std::nullopt;
+                std::vector<Position> cells;
+                for (std::size_t c = g.linear(*gc);; c = gridParent[c])
+                {
+                    cells.push_back(g.cellCenter(g.fromLinear(c)));
+                    if (gridParent[c] == c)
+                        break;
+                }
+                cells.back() = position();  // the robot's exact position instead of its cell centre
+                std::reverse(cells.begin(), cells.end());
+                return shortcut(cells);
+            }
+
+            /** Line-of-sight shortcutting, deterministic: from each kept point, go as far along the path as a valid
+                motion (planning radius) reaches; the first motion is kept as it is (it may leave an invalid place). */
+            std::vector<Position> shortcut(const std::vector<Position> &points) const
+            {
+                if (points.size() <= 2)
+                    return points;
+                std::vector<Position> out{points.front()};
+                std::size_t i = 0;
+                if (!fitsForPlanning(points.front()))
+                {
+                    out.push_back(points[1]);
+                    i = 1;
+                }
+                while (i + 1 < points.size())
+                {
+                    std::size_t j = i + 1;
+                    while (j + 1 < points.size() && motionAllowed(points[i], points[j + 1], true))
+                        ++j;
+                    out.push_back(points[j]);
+                    i = j;
+                }
+                return out;
+            }
+
+            /** A motion the robot may make: valid on the current map for the execution radius, or, from a place that
+                is no longer valid (a wall seen close by), one that moves away from the nearest obstacle. */
+            bool motionAllowed(const Position &a, const Position &b, bool planning = false) const
+            {
+                const auto &setup = planning ? planSetup : execSetup;
+                const auto si = setup->getSpaceInformation();
+                const ob::ScopedState<> sa = planners::toState(setup->getStateSpace(), a);
+                const ob::ScopedState<> sb = planners::toState(setup->getStateSpace(), b);
+                if (si->checkMotion(sa.get(), sb.get()))
+                    return true;
+                if (planning || si->isValid(sa.get()))
+                    return false;
+                const auto ca = grid.geometry().worldToCell(a), cb = grid.geometry().worldToCell(b);
+                return ca && cb && grid.state(*cb) != CellState::Occupied && field.distance(*cb) > field.distance(*ca) &&
+                       (b - a).norm() <= 2.0 * grid.geometry().resolution + 1e-9;
+            }
+
+            // ---- optimization ---------------------------------------------------------------------------------
+
+            std::shared_ptr<const optimization::PathReward> reward;
+
+            const std::shared_ptr<const optimization::PathReward> &pathReward()
+            {
+                if (!reward)
+                {
+                    optimization::PathRewardOptions o;
+                    o.lambda = options.lambda;
+                    o.rays.maxRange = options.laser.maxRange;
+                    o.rays.beams = 180;
+                    reward = std::make_shared<optimization::PathReward>(grid, o);
+                }
+                return reward;
+            }
+
+            void optimizePath(std::vector<Position> &p, double &time)
+            {
+                const auto t0 = Clock::now();
+                if (p.size() >= 2)
+                {
+                    optimization::CEMOptions o;
+                    o.iterations = options.cemIterations;
+                    o.samplesPerIteration = options.cemSamples;
+                    o.seed = static_cast<std::uint_fast32_t>(options.seed * 31u + result.decisions.size());
+                    o.maxSegmentLength = 2.0;
+                    optimization::CEMPathOptimizer cem(planSetup->getSpaceInformation(), pathReward(), o);
+                    og::PathGeometric geometric(planSetup->getSpaceInformation());
+                    for (const Position &x : p)
+                        geometric.append(planners::toState(planSetup->getStateSpace(), x).get());
+                    cem.optimize(geometric, options.optimizationTime);
+                    p = planners::pathPositions(geometric);
+                }
+                time += seconds(t0);
+            }
+
+            static double length(const std::vector<Position> &p)
+            {
+                double l = 0.0;
+                for (std::size_t i = 1; i < p.size(); ++i)
+                    l += (p[i] - p[i - 1]).norm();
+                return l;
+            }
+
+            // ---- one decision ---------------------------------------------------------------------------------
+
+            bool decide()
+            {
+                const auto t0 = Clock::now();
+                DecisionRecord rec;
+                rec.missionTime = missionTime();
+                rec.robot = position();
+                const auto td = Clock::now();
+                frontiers = detector->detect(grid, roadMap, position());
+                rec.detectionTime = seconds(td);
+                rec.clusters = frontiers.clusters.size();
+                reward.reset();
+
+                const auto tc = Clock::now();
+                std::vector<double> vertexDistance;
+                planners::DecisionContext context;
+                context.robot = position();
+                context.candidates = candidates(vertexDistance);
+                rec.candidates = context.candidates.size();
+                if (context.candidates.empty())
+                {
+                    computeTime += seconds(t0);
+                    finish(true, "explored");
+                    return false;
+                }
+                // Room-to-room travel on G for the SRM planner; straight lines otherwise.
+                std::map<std::size_t, std::vector<double>> fromVertex;
+                if (plannerName == "srm")
+                    context.distanceBetween = [&](const planners::TargetCandidate &a, const planners::TargetCandidate &b)
+                    {
+                        if (!a.vertex || !b.vertex)
+                            return (a.position - b.position).norm();
+                        auto it = fromVertex.find(*a.vertex);
+                        if (it == fromVertex.end())
+                            it = fromVertex.emplace(*a.vertex, roadMap.distancesFrom(*a.vertex)).first;
+                        const double d = it->second[*b.vertex];
+                        return std::isfinite(d) ? d : 1e6;
+                    };
+                std::map<std::size_t, std::optional<std::vector<Position>>> planned;
+                double planningTime = 0.0, optimizationTime = 0.0;
+                auto planFor = [&](const planners::TargetCandidate &c) -> const std::optional<std::vector<Position>> &
+                {
+                    auto it = planned.find(c.cluster);
+                    if (it != planned.end())
+                        return it->second;
+                    const auto tp = Clock::now();
+                    auto p = plan(c);
+                    planningTime += seconds(tp);
+                    if (p && optimize)
+                        optimizePath(*p, optimizationTime);
+                    return planned.emplace(c.cluster, std::move(p)).first->second;
+                };
+                if (optimize)
+                    context.optimizedPath = [&](const planners::TargetCandidate &c) -> std::optional<planners::PathEstimate>
+                    {
+                        const auto &p = planFor(c);
+                        if (!p)
+                            return std::nullopt;
+                        const optimization::PathEvaluation e = pathReward()->evaluate(*p);
+                        return planners::PathEstimate{e.information, e.length};
+                    };
+                const planners::Decision decision = strategy->decide(context);
+                const planners::TargetCandidate &target = context.candidates.at(decision.index);
+                rec.reason = decision.reason;
+                rec.goal = target.position;
+                const auto &p = planFor(target);
+                rec.decisionTime = seconds(tc) - planningTime - optimizationTime;
+                rec.planningTime = planningTime;
+                rec.optimizationTime = optimizationTime;
+                Goal &goal = goalEntry(target.position);
+                ++goal.attempts;
+                if (!p || p->size() < 2)
+                {
+                    goal.blacklisted = true;
+                    ++result.metrics.blacklisted;
+                    ++result.metrics.planningFailures;
+                    path.clear();
+                    nextWaypoint = 0;
+                }
+                else
+                {
+                    rec.planned = true;
+                    rec.plannedLength = length(*p);
+                    path = *p;
+                    nextWaypoint = 1;
+                    targetGoal = target.position;
+                    targetGain = target.information;
+                }
+                result.decisions.push_back(rec);
+                computeTime += seconds(t0);
+                return rec.planned;
+            }
+
+            // ---- execution ------------------------------------------------------------------------------------
+
+            enum class StepOutcome
+            {
+                Moved,
+                Arrived,
+                Blocked
+            };
+
+            /** Advance along the path for at most \a dt seconds; the time used is added to the travel time. */
+            StepOutcome advance(double dt)
+            {
+                double remaining = dt;
+                while (remaining > 1e-12)
+                {
+                    if (nextWaypoint >= path.size())
+                        return StepOutcome::Arrived;
+                    const Position target = path[nextWaypoint];
+                    const Position here = position();
+                    const Eigen::Vector2d delta = target - here;
+                    const double d = delta.norm();
+                    if (d < 1e-9)
+                    {
+                        ++nextWaypoint;
+                        result.trajectory.push_back({travelTime, pose});
+                        continue;
+                    }
+                    const double heading = std::atan2(delta.y(), delta.x());
+                    const double turn = wrapAngle(heading - pose.yaw);
+                    if (std::abs(turn) > 1e-9)
+                    {
+                        const double need = std::abs(turn) / options.robot.maxTurnRate;
+                        if (need <= remaining)
+                        {
+                            pose.yaw = heading;
+                            remaining -= need;
+                            travelTime += need;
+                        }
+                        else
+                        {
+                            pose.yaw = wrapAngle(pose.yaw + std::copysign(options.robot.maxTurnRate * remaining, turn));
+                            travelTime += remaining;
+                            remaining = 0.0;
+                            break;
+                        }
+                    }
+                    const double move = std::min(d, options.robot.maxSpeed * remaining);
+                    const Position next = move >= d ? target : Position(here + delta * (move / d));
+                    if (!motionAllowed(here, next))
+                        return StepOutcome::Blocked;
+                    if (!motionFitsTruth(here, next))
+                        ++result.metrics.collisions;
+                    pose.x = next.x();
+                    pose.y = next.y();
+                    pathLength += move;
+                    const double used = move / options.robot.maxSpeed;
+                    travelTime += used;
+                    remaining -= used;
+                    if (move >= d)
+                    {
+                        ++nextWaypoint;
+                        result.trajectory.push_back({travelTime, pose});
+                    }
+                }
+                return nextWaypoint >= path.size() ? StepOutcome::Arrived : StepOutcome::Moved;
+            }
+
+            bool motionFitsTruth(const Position &a, const Position &b) const
+            {
+                const double l = (b - a).norm();
+                const int n = std::max(1, static_cast<int>(std::ceil(l / 0.02)));
+                for (int i = 0; i <= n; ++i)
+                    if (!world->discFits(a + (b - a) * (static_cast<double>(i) / n), options.robot.radius))
+                        return false;
+                return true;
+            }
+
+            bool remainingPathBlocked() const
+            {
+                Position from = position();
+                for (std::size_t k = nextWaypoint; k < path.size(); ++k)
+                {
+                    if (!motionAllowed(from, path[k]))
+                        return true;
+                    from = path[k];
+                }
+                return false;
+            }
+
+            GainRays gainRays() const
+            {
+                GainRays rays;
+                rays.beams = 180;
+                rays.maxRange = options.laser.maxRange;
+                rays.clampNegative = true;
+                return rays;
+            }
+
+            /** The goal is no longer worth reaching: a scan there would bring less than a fifth of what it promised
+                when it was chosen (or less than half a bit per cell of the minimum cluster). The frontier cells
+                themselves are no test: a frontier recedes as the robot approaches, cell by cell. */
+            bool targetExplored() const
+            {
+                const double gain = grid.informationGain(targetGoal, gainRays());
+                if (std::getenv("SRM_DEBUG")) std::fprintf(stderr, "goal (%.2f %.2f) gain %.1f of %.1f robot (%.2f %.2f)\n", targetGoal.x(), targetGoal.y(), gain, targetGain, pose.x, pose.y);
+                return gain < std::max(0.2 * targetGain, 0.5 * static_cast<double>(options.frontier.minClusterSize));
+            }
+
+            void execute()
+            {
+                const double period = 1.0 / options.robot.scanRate;
+                newRoom = false;
+                while (!path.empty())
+                {
+                    const StepOutcome outcome = advance(period);
+                    if (outcome == StepOutcome::Blocked)
+                    {
+                        ++result.metrics.replans;
+                        ++result.metrics.replansBlocked;
+                        break;
+                    }
+                    scan();
+                    if (outcome == StepOutcome::Arrived)
+                        break;
+                    if (missionTime() >= options.missionTimeLimit)
+                        break;
+                    if (remainingPathBlocked())
+                    {
+                        ++result.metrics.replans;
+                        ++result.metrics.replansBlocked;
+                        break;
+                    }
+                    if (targetExplored())
+                    {
+                        ++result.metrics.replans;
+                        ++result.metrics.replansExplored;
+                        break;
+                    }
+                    if (newRoom && strategy->replanOnNewRoom())
+                    {
+                        ++result.metrics.replans;
+                        ++result.metrics.replansNewRoom;
+                        break;
+                    }
+                }
+            }
+
+            void finish(bool finished, const std::string &reason)
+            {
+                ended = true;
+                auto &m = result.metrics;
+                m.finished = finished;
+                m.stopReason = reason;
+                m.pathLength = pathLength;
+                m.travelTime = travelTime;
+                m.computeTime = computeTime;
+                m.missionTime = missionTime();
+                m.mappingTime = mappingTime;
+                m.wallTime = seconds(started);
+                m.coverage = coverage();
+                m.finalEntropy = grid.entropy();
+                m.exploredArea = static_cast<double>(knownCells) * grid.geometry().cellArea();
+                m.decisions = result.decisions.size();
+                m.roadMapVertices = roadMap.vertexCount();
+            }
+
+            bool step()
+            {
+                if (ended)
+                    return false;
+                if (missionTime() >= options.missionTimeLimit)
+                {
+                    finish(false, "time_limit");
+                    return false;
+                }
+                if (result.decisions.size() >= options.maxDecisions)
+                {
+                    finish(false, "decision_limit");
+                    return false;
+                }
+                const std::size_t knownBefore = knownCells;
+                const bool planned = decide();
+                if (ended)
+                    return false;
+                const Position goal = result.decisions.back().goal;
+                if (planned)
+                    execute();
+                const bool progress = knownCells >= knownBefore + options.frontier.minClusterSize;
+                if (progress)
+                    noProgress = 0;
+                else if (planned)
+                {
+                    ++noProgress;
+                    Goal &g = goalEntry(goal);
+                    if (!g.blacklisted && g.attempts >= options.maxAttempts)
+                    {
+                        g.blacklisted = true;
+                        ++result.metrics.blacklisted;
+                    }
+                }
+                if (noProgress >= options.stuckDecisions)
+                {
+                    finish(false, "stuck");
+                    return false;
+                }
+                return true;
+            }
+        };
+
+        Exploration::Exploration(const World &world, const ExplorationOptions &options)
+          : impl_(std::make_unique<Impl>(world, options))
+        {
+        }
+
+        Exploration::~Exploration() = default;
+
+        bool Exploration::step()
+        {
+            return impl_->step();
+        }
+
+        const ExplorationResult &Exploration::run(const std::function<void(const Exploration &)> &onDecision)
+        {
+            while (step())
+                if (onDecision)
+                    onDecision(*this);
+            return impl_->result;
+        }
+
+        bool Exploration::done() const
+        {
+            return impl_->ended;
+        }
+
+        const ExplorationResult &Exploration::result() const
+        {
+            return impl_->result;
+        }
+
+        const OccupancyGrid &Exploration::grid() const
+        {
+            return impl_->grid;
+        }
+
+        const RoadMap &Exploration::roadMap() const
+        {
+            return impl_->roadMap;
+        }
+
+        const SemanticMap &Exploration::semanticMap() const
+        {
+            return impl_->semantic;
+        }
+
+        const Pose2D &Exploration::pose() const
+        {
+            return impl_->pose;
+        }
+
+        const World &Exploration::world() const
+        {
+            return *impl_->world;
+        }
+
+        const ExplorationOptions &Exploration::options() const
+        {
+            return impl_->options;
+        }
+
+        const FrontierResult &Exploration::frontiers() const
+        {
+            return impl_->frontiers;
+        }
+
+        const std::vector<Position> &Exploration::currentPath() const
+        {
+            return impl_->path;
+        }
+
+        const std::vector<std::uint8_t> &Exploration::reachableCells() const
+        {
+            return impl_->reachable;
+        }
+
+        MapCanvas renderExploration(const Exploration &exploration, int scale)
+        {
+            const OccupancyGrid &grid = exploration.grid();
+            const GridGeometry &g = grid.geometry();
+            MapCanvas canvas(g, scale, colors::UNKNOWN);
+            for (int y = 0; y < g.height; ++y)
+                for (int x = 0; x < g.width; ++x)
+                {
+                    const CellState s = grid.state(Index(x, y));
+                    if (s == CellState::Free)
+                        canvas.setCell(Index(x, y), colors::FREE);
+                    else if (s == CellState::Occupied)
+                        canvas.setCell(Index(x, y), colors::WALL);
+                }
+            const Rgb frontier{230, 30, 30}, roomColor{40, 90, 220}, connectionColor{240, 140, 20}, none{120, 120, 120},
+                edge{180, 190, 230}, trajectory{20, 160, 60}, pathColor{210, 40, 210};
+            for (const auto &cluster : exploration.frontiers().clusters)
+                for (const Index &c : cluster.cells)
+                    canvas.setCell(c, frontier);
+            const RoadMap &rm = exploration.roadMap();
+            for (const auto &[u, v] : rm.edges())
+                if (rm.edge(u, v)->validity != EdgeValidity::Invalid)
+                    canvas.drawLine(rm.vertex(u).position, rm.vertex(v).position, edge, 1.0);
+            for (std::size_t v = 0; v < rm.vertexCount(); ++v)
+            {
+                const RoadMapVertex &vx = rm.vertex(v);
+                const Rgb color = vx.roomId == 0 ? none : (vx.label == PlaceType::Room ? roomColor : connectionColor);
+                canvas.drawDisc(vx.position, vx.open ? 0.06 : 0.035, color);
+            }
+            std::vector<Position> traj;
+            for (const auto &t : exploration.result().trajectory)
+                traj.emplace_back(t.pose.x, t.pose.y);
+            canvas.drawPolyline(traj, trajectory, 2.0);
+            canvas.drawPolyline(exploration.currentPath(), pathColor, 1.5);
+            const Pose2D &p = exploration.pose();
+            canvas.drawDisc(Position(p.x, p.y), exploration.options().robot.radius, Rgb{0, 120, 0});
+            canvas.drawLine(Position(p.x, p.y),
+                            Position(p.x + 0.4 * std::cos(p.yaw), p.y + 0.4 * std::sin(p.yaw)), Rgb{0, 60, 0}, 2.0);
+            return canvas;
+        }
+
+        namespace
+        {
+            struct Summary
+            {
+                double median{0.0}, p90{0.0}, max{0.0}, total{0.0};
+            };
+
+            Summary summarize(std::vector<double> v)
+            {
+                Summary s;
+                if (v.empty())
+                    return s;
+                std::sort(v.begin(), v.end());
+                s.median = v[v.size() / 2];
+                s.p90 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.9 * static_cast<double>(v.size())))];
+                s.max = v.back();
+                for (const double x : v)
+                    s.total += x;
+                return s;
+            }
+
+            std::string jsonString(const std::string &s)
+            {
+                std::string out = "\"";
+                for (const char c : s)
+                {
+                    if (c == '"' || c == '\\')
+                        out += '\\';
+                    if (static_cast<unsigned char>(c) < 0x20)
+                    {
+                        char buffer[8];
+                        std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+                        out += buffer;
+                        continue;
+                    }
+                    out += c;
+                }
+                return out + "\"";
+            }
+
+            std::string jsonNumber(double v)
+            {
+                if (!std::isfinite(v))
+                    return "null";
+                char buffer[64];
+                std::snprintf(buffer, sizeof buffer, "%.10g", v);
+                return buffer;
+            }
+        }  // namespace
+
+        void writeMetricsJson(const std::string &path, const ExplorationResult &result, std::optional<double> oracleLength)
+        {
+            const ExplorationMetrics &m = result.metrics;
+            std::ostringstream o;
+            auto field = [&o](const std::string &key, const std::string &value, bool last = false)
+            { o << "  " << jsonString(key) << ": " << value << (last ? "\n" : ",\n"); };
+            o << "{\n";
+            field("strategy", jsonString(m.strategy));
+            field("planner", jsonString(m.planner));
+            field("labeller", jsonString(m.labeller));
+            field("optimize", m.optimize ? "true" : "false");
+            field("map", jsonString(m.map));
+            field("seed", std::to_string(m.seed));
+            field("path_length_m", jsonNumber(m.pathLength));
+            field("mission_time_s", jsonNumber(m.missionTime));
+            field("travel_time_s", jsonNumber(m.travelTime));
+            field("compute_time_s", jsonNumber(m.computeTime));
+            field("mapping_time_s", jsonNumber(m.mappingTime));
+            field("wall_time_s", jsonNumber(m.wallTime));
+            field("coverage", jsonNumber(m.coverage));
+            field("final_entropy_bits", jsonNumber(m.finalEntropy));
+            field("explored_area_m2", jsonNumber(m.exploredArea));
+            field("reachable_free_area_m2", jsonNumber(m.reachableFreeArea));
+            field("decisions", std::to_string(m.decisions));
+            field("replans", std::to_string(m.replans));
+            field("replans_blocked", std::to_string(m.replansBlocked));
+            field("replans_target_explored", std::to_string(m.replansExplored));
+            field("replans_new_room", std::to_string(m.replansNewRoom));
+            field("blacklisted", std::to_string(m.blacklisted));
+            field("planning_failures", std::to_string(m.planningFailures));
+            field("collisions", std::to_string(m.collisions));
+            field("scans", std::to_string(m.scans));
+            field("road_map_vertices", std::to_string(m.roadMapVertices));
+            if (oracleLength)
+            {
+                field("oracle_path_length_m", jsonNumber(*oracleLength));
+                field("path_length_over_oracle", jsonNumber(*oracleLength > 0.0 ? m.pathLength / *oracleLength :
+                                                                                   std::nan("")));
+            }
+            std::vector<double> detection, planning, optimization, decision;
+            for (const auto &d : result.decisions)
+            {
+                detection.push_back(d.detectionTime);
+                planning.push_back(d.planningTime);
+                optimization.push_back(d.optimizationTime);
+                decision.push_back(d.decisionTime);
+            }
+            auto timing = [&](const std::string &key, const std::vector<double> &v)
+            {
+                const Summary s = summarize(v);
+                field(key, "{\"median\": " + jsonNumber(s.median) + ", \"p90\": " + jsonNumber(s.p90) +
+                               ", \"max\": " + jsonNumber(s.max) + ", \"total\": " + jsonNumber(s.total) + "}");
+            };
+            timing("frontier_detection_time_s", detection);
+            timing("decision_time_s", decision);
+            timing("planning_time_s", planning);
+            timing("optimization_time_s", optimization);
+            field("finished", m.finished ? "true" : "false");
+            field("stop_reason", jsonString(m.stopReason), true);
+            o << "}\n";
+            writeFileAtomically(path, o.str());
+        }
+
+        void writeTimeSeriesCsv(const std::string &path, const ExplorationResult &result)
+        {
+            std::ostringstream o;
+            o << "mission_time_s,travel_time_s,path_length_m,entropy_bits,explored_area_m2,coverage\n";
+            for (const auto &s : result.timeSeries)
+                o << jsonNumber(s.missionTime) << ',' << jsonNumber(s.travelTime) << ',' << jsonNumber(s.pathLength)
+                  << ',' << jsonNumber(s.entropy) << ',' << jsonNumber(s.exploredArea) << ',' << jsonNumber(s.coverage)
+                  << '\n';
+            writeFileAtomically(path, o.str());
+        }
+
+        void writeTrajectoryCsv(const std::string &path, const ExplorationResult &result)
+        {
+            std::ostringstream o;
+            o << "travel_time_s,x_m,y_m,yaw_rad\n";
+            for (const auto &t : result.trajectory)
+                o << jsonNumber(t.travelTime) << ',' << jsonNumber(t.pose.x) << ',' << jsonNumber(t.pose.y) << ','
+                  << jsonNumber(t.pose.yaw) << '\n';
+            writeFileAtomically(path, o.str());
+        }
+
+        void writeDecisionsCsv(const std::string &path, const ExplorationResult &result)
+        {
+            std::ostringstream o;
+            o << "mission_time_s,robot_x_m,robot_y_m,goal_x_m,goal_y_m,clusters,candidates,planned,planned_length_m,"
+                 "detection_time_s,decision_time_s,planning_time_s,optimization_time_s,reason\n";
+            for (const auto &d : result.decisions)
+            {
+                std::string reason = d.reason;
+                std::replace(reason.begin(), reason.end(), ',', ';');
+                o << jsonNumber(d.missionTime) << ',' << jsonNumber(d.robot.x()) << ',' << jsonNumber(d.robot.y()) << ','
+                  << jsonNumber(d.goal.x()) << ',' << jsonNumber(d.goal.y()) << ',' << d.clusters << ',' << d.candidates
+                  << ',' << (d.planned ? 1 : 0) << ',' << jsonNumber(d.plannedLength) << ','
+                  << jsonNumber(d.detectionTime) << ',' << jsonNumber(d.decisionTime) << ','
+                  << jsonNumber(d.planningTime) << ',' << jsonNumber(d.optimizationTime) << ',' << reason << '\n';
+            }
+            writeFileAtomically(path, o.str());
+        }
+
+        std::size_t countTrajectoryCollisions(const World &world, const std::vector<TrajectoryPoint> &trajectory,
+                                              double radius, double step)
+        {
+            requirePositive(step, "countTrajectoryCollisions: step [m]");
+            std::size_t collisions = 0;
+            for (std::size_t i = 0; i < trajectory.size(); ++i)
+            {
+                const Position b(trajectory[i].pose.x, trajectory[i].pose.y);
+                const Position a = i == 0 ? b : Position(trajectory[i - 1].pose.x, trajectory[i - 1].pose.y);
+                const double l = (b - a).norm();
+                const int n = std::max(1, static_cast<int>(std::ceil(l / step)));
+                for (int k = 0; k <= n; ++k)
+                    if (!world.discFits(a + (b - a) * (static_cast<double>(k) / n), radius))
+                    {
+                        ++collisions;
+                        break;
+                    }
+            }
+            return collisions;
+        }
+    }  // namespace evaluation
+}  // namespace srm

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <map>
 #include <queue>
@@ -284,6 +283,9 @@ namespace srm
             std::size_t nextWaypoint{0};
             Position targetGoal{0.0, 0.0};
             double targetGain{0.0};
+            std::vector<Index> targetCells;
+            /** Frontier cells of clusters the robot could not clear by scanning where it was sent (1 per cell). */
+            std::vector<std::uint8_t> blockedCells;
             FrontierResult frontiers;
             std::vector<Goal> goals;
             unsigned int noProgress{0};
@@ -342,6 +344,7 @@ namespace srm
                 for (const std::uint8_t r : reachable)
                     reachableCount += r;
                 states.assign(w.geometry().cellCount(), kUnknown);
+                blockedCells.assign(w.geometry().cellCount(), 0);
 
                 auto &m = result.metrics;
                 m.strategy = strategy->name();
@@ -529,35 +532,48 @@ namespace srm
                 return goals.back();
             }
 
+            /** Distances on G from the robot, through the vertices the SRM planner connects the robot to: the
+                nearest ones (query_connections) that a valid motion reaches. Empty when none is reached. */
+            std::vector<double> graphDistances() const
+            {
+                std::vector<double> vertexDistance;
+                const ob::ScopedState<> from = planners::toState(planSetup->getStateSpace(), position());
+                const auto si = planSetup->getSpaceInformation();
+                const bool startValid = si->isValid(from.get());
+                vertexDistance.assign(roadMap.vertexCount(), std::numeric_limits<double>::infinity());
+                std::size_t sources = 0;
+                for (const std::size_t v : roadMap.nearestK(position(), srmPlanner->getQueryConnections() + 1))
+                {
+                    const Position q = roadMap.vertex(v).position;
+                    const ob::ScopedState<> to = planners::toState(planSetup->getStateSpace(), q);
+                    // From a place no longer valid for planning, the planner starts at escapePoint(); the execution
+                    // check stands in for that here.
+                    const bool reaches = startValid ? si->checkMotion(from.get(), to.get()) : motionAllowed(position(), q);
+                    if (sources >= srmPlanner->getQueryConnections() || !reaches)
+                        continue;
+                    ++sources;
+                    const double offset = (q - position()).norm();
+                    const std::vector<double> d = roadMap.distancesFrom(v);
+                    for (std::size_t k = 0; k < d.size(); ++k)
+                        vertexDistance[k] = std::min(vertexDistance[k], d[k] + offset);
+                }
+                if (sources == 0)
+                    vertexDistance.clear();
+                return vertexDistance;
+            }
+
             std::vector<planners::TargetCandidate> candidates(std::vector<double> &vertexDistance)
             {
                 std::vector<planners::TargetCandidate> out;
                 const GridGeometry &g = grid.geometry();
                 const GainRays rays = gainRays();
+                const double minGain = minimumGain();
                 const bool onGraph = plannerName == "srm";
-                std::optional<std::size_t> robotVertex;
                 if (onGraph)
                 {
-                    // Distances on G from the vertex nearest to the robot that a free motion reaches.
-                    const ob::ScopedState<> from = planners::toState(planSetup->getStateSpace(), position());
-                    for (const std::size_t v : roadMap.nearestK(position(), 5))
-                    {
-                        const ob::ScopedState<> to =
-                            planners::toState(planSetup->getStateSpace(), roadMap.vertex(v).position);
-                        if (execSetup->getSpaceInformation()->checkMotion(from.get(), to.get()))
-                        {
-                            robotVertex = v;
-                            break;
-                        }
-                    }
-                    if (!robotVertex)
-                        robotVertex = roadMap.nearest(position());
-                    if (!robotVertex)
+                    vertexDistance = graphDistances();
+                    if (vertexDistance.empty())
                         return out;
-                    vertexDistance = roadMap.distancesFrom(*robotVertex);
-                    const double offset = (roadMap.vertex(*robotVertex).position - position()).norm();
-                    for (double &d : vertexDistance)
-                        d += offset;
                 }
                 else
                     computeGridDistances();
@@ -565,6 +581,11 @@ namespace srm
                 for (std::size_t i = 0; i < frontiers.clusters.size(); ++i)
                 {
                     const FrontierCluster &cluster = frontiers.clusters[i];
+                    std::size_t blocked = 0;
+                    for (const Index &cell : cluster.cells)
+                        blocked += blockedCells[g.linear(cell)];
+                    if (2 * blocked >= cluster.cells.size())
+                        continue;
                     planners::TargetCandidate c;
                     c.cluster = i;
                     c.frontierCells = cluster.size();
@@ -591,40 +612,94 @@ namespace srm
                                 df = std::min(df, (g.cellCenter(cluster.cells[k]) - p).norm());
                             near.emplace_back(df, v);
                         }
-                        if (!near.empty())
+                        // Of the vertices seeing the cluster, the one nearest to the robot on G whose scan promises at
+                        // least half of the best of them (and the minimum gain): the robot stops at the door of a
+                        // room it can see into rather than walking to the far wall. The 12 vertices nearest to the
+                        // frontier are rated.
+                        std::sort(near.begin(), near.end());
+                        if (near.size() > 12)
+                            near.resize(12);
+                        std::vector<std::pair<double, std::size_t>> rated;
+                        double top = 0.0;
+                        for (const auto &[df, v] : near)
                         {
-                            const double nearest = std::min_element(near.begin(), near.end())->first;
-                            for (const auto &[df, v] : near)
-                                if (df <= nearest + 0.3 && vertexDistance[v] < best)
-                                {
-                                    best = vertexDistance[v];
-                                    c.vertex = v;
-                                    c.position = roadMap.vertex(v).position;
-                                }
+                            const double info = grid.informationGain(roadMap.vertex(v).position, rays);
+                            rated.emplace_back(info, v);
+                            top = std::max(top, info);
                         }
+                        for (const auto &[info, v] : rated)
+                            if (info >= std::max(minGain, 0.5 * top) &&
+                                (vertexDistance[v] < best || (vertexDistance[v] == best && c.vertex && v < *c.vertex)))
+                            {
+                                best = vertexDistance[v];
+                                c.vertex = v;
+                                c.position = roadMap.vertex(v).position;
+                                c.information = info;
+                            }
                     }
                     else
                     {
-                        for (const Index &cell : cluster.cells)
+                        // The reachable cluster cells nearest to the robot first; the first whose scan would bring
+                        // at least the minimum gain (a few tried).
+                        std::vector<std::pair<double, std::size_t>> cells;
+                        for (std::size_t k = 0; k < cluster.cells.size(); ++k)
                         {
-                            const std::size_t l = g.linear(cell);
-                            if (!(gridDistance[l] < best))
-                                continue;
-                            const Position p = g.cellCenter(cell);
-                            if (isBlacklisted(p))
-                                continue;
-                            best = gridDistance[l];
-                            c.position = p;
+                            const double d = gridDistance[g.linear(cluster.cells[k])];
+                            if (std::isfinite(d) && !isBlacklisted(g.cellCenter(cluster.cells[k])))
+                                cells.emplace_back(d, k);
+                        }
+                        std::sort(cells.begin(), cells.end());
+                        const std::size_t stride = std::max<std::size_t>(1, cells.size() / 8);
+                        for (std::size_t j = 0; j < cells.size(); j += stride)
+                        {
+                            const Position p = g.cellCenter(cluster.cells[cells[j].second]);
+                            const double info = grid.informationGain(p, rays);
+                            if (info >= minGain)
+                            {
+                                best = cells[j].first;
+                                c.position = p;
+                                c.information = info;
+                                break;
+                            }
                         }
                     }
                     if (!std::isfinite(best))
                         continue;
+                    if (best < 0.1)
+                    {
+                        // The robot stands at the goal and has scanned there: the cluster cannot be cleared from
+                        // here, and a goal it is already at is none.
+                        blockCells(cluster.cells);
+                        continue;
+                    }
                     c.distance = best;
-                    c.information = grid.informationGain(c.position, rays);
                     c.label = semantic.labelOf(cluster, g);
                     out.push_back(c);
                 }
                 return out;
+            }
+
+            /** Before a decision on G: mark Invalid the Unchecked edges that cells now known Occupied block (for the
+                planning radius). Lazy validation would find them one failed query at a time; Alg. 1 and bridging
+                make many edges through space that was unknown when they were added. Edges through Unknown cells
+                stay Unchecked (they are assumed free until seen). */
+            void invalidateBlockedEdges()
+            {
+                const auto si = planSetup->getSpaceInformation();
+                ob::ScopedState<> a(planSetup->getStateSpace()), b(planSetup->getStateSpace());
+                for (const auto &[u, v] : roadMap.edges())
+                {
+                    const RoadMapEdge *e = roadMap.edge(u, v);
+                    if (e->validity != EdgeValidity::Unchecked)
+                        continue;
+                    planners::toState(*planSetup->getStateSpace(), roadMap.vertex(u).position, 0.0, a.get());
+                    planners::toState(*planSetup->getStateSpace(), roadMap.vertex(v).position, 0.0, b.get());
+                    if (!si->checkMotion(a.get(), b.get()))
+                    {
+                        roadMap.addEdge(u, v, EdgeValidity::Invalid);
+                        ++result.metrics.edgesInvalidated;
+                    }
+                }
             }
 
             // ---- planning -------------------------------------------------------------------------------------
@@ -686,15 +761,15 @@ namespace srm
                 return shortcut(out);
             }
 
+            /** The nearest place within 1 m, valid for planning, that an escape motion (motionAllowed()) reaches. */
             std::optional<Position> escapePoint() const
             {
                 const GridGeometry &g = grid.geometry();
                 const auto cell = g.worldToCell(position());
                 if (!cell)
                     return std::nullopt;
-                const int reach = static_cast<int>(std::ceil(0.6 / g.resolution));
-                std::optional<Position> best;
-                double bestDistance = std::numeric_limits<double>::infinity();
+                const int reach = static_cast<int>(std::ceil(1.0 / g.resolution));
+                std::vector<std::pair<double, Position>> places;
                 for (int dy = -reach; dy <= reach; ++dy)
                     for (int dx = -reach; dx <= reach; ++dx)
                     {
@@ -703,14 +778,20 @@ namespace srm
                             continue;
                         const Position p = g.cellCenter(c);
                         const double d = (p - position()).norm();
-                        if (d >= bestDistance || !fitsForPlanning(p))
-                            continue;
-                        if (!motionAllowed(position(), p))
-                            continue;
-                        bestDistance = d;
-                        best = p;
+                        if (d <= 1.0)
+                            places.emplace_back(d, p);
                     }
-                return best;
+                std::sort(places.begin(), places.end(),
+                          [](const auto &a, const auto &b)
+                          {
+                              return a.first < b.first ||
+                                     (a.first == b.first && (a.second.y() < b.second.y() ||
+                                                             (a.second.y() == b.second.y() && a.second.x() < b.second.x())));
+                          });
+                for (const auto &[d, p] : places)
+                    if (fitsForPlanning(p) && motionAllowed(position(), p))
+                        return p;
+                return std::nullopt;
             }
 
             std::optional<std::vector<Position>> gridPath(const Position &goal)
@@ -767,9 +848,23 @@ namespace srm
                     return true;
                 if (planning || si->isValid(sa.get()))
                     return false;
-                const auto ca = grid.geometry().worldToCell(a), cb = grid.geometry().worldToCell(b);
-                return ca && cb && grid.state(*cb) != CellState::Occupied && field.distance(*cb) > field.distance(*ca) &&
-                       (b - a).norm() <= 2.0 * grid.geometry().resolution + 1e-9;
+                // An escape: from a place that walls seen since have made too tight, a motion that never comes nearer
+                // to an obstacle than the robot already is (or than the execution radius, if that is nearer) and
+                // never enters an Occupied cell.
+                const GridGeometry &g = grid.geometry();
+                const auto ca = g.worldToCell(a);
+                if (!ca)
+                    return false;
+                const double floor = std::min(field.distance(*ca), execRadius) - 0.5 * g.resolution;
+                const double l = (b - a).norm();
+                const int n = std::max(1, static_cast<int>(std::ceil(2.0 * l / g.resolution)));
+                for (int k = 1; k <= n; ++k)
+                {
+                    const auto c = g.worldToCell(a + (b - a) * (static_cast<double>(k) / n));
+                    if (!c || grid.state(*c) == CellState::Occupied || field.distance(*c) < floor)
+                        return false;
+                }
+                return true;
             }
 
             // ---- optimization ---------------------------------------------------------------------------------
@@ -832,6 +927,8 @@ namespace srm
                 reward.reset();
 
                 const auto tc = Clock::now();
+                if (plannerName == "srm")
+                    invalidateBlockedEdges();
                 std::vector<double> vertexDistance;
                 planners::DecisionContext context;
                 context.robot = position();
@@ -891,8 +988,13 @@ namespace srm
                 ++goal.attempts;
                 if (!p || p->size() < 2)
                 {
-                    goal.blacklisted = true;
-                    ++result.metrics.blacklisted;
+                    // A road-map query that fails has deleted the blocked edges it met: the next decision sees G as
+                    // it is now, and the goal may be reachable another way. Blacklist after maxAttempts failures.
+                    if (goal.attempts >= options.maxAttempts || plannerName != "srm")
+                    {
+                        goal.blacklisted = true;
+                        ++result.metrics.blacklisted;
+                    }
                     ++result.metrics.planningFailures;
                     path.clear();
                     nextWaypoint = 0;
@@ -905,6 +1007,7 @@ namespace srm
                     nextWaypoint = 1;
                     targetGoal = target.position;
                     targetGain = target.information;
+                    targetCells = frontiers.clusters[target.cluster].cells;
                 }
                 result.decisions.push_back(rec);
                 computeTime += seconds(t0);
@@ -1012,17 +1115,23 @@ namespace srm
             /** The goal is no longer worth reaching: a scan there would bring less than a fifth of what it promised
                 when it was chosen (or less than half a bit per cell of the minimum cluster). The frontier cells
                 themselves are no test: a frontier recedes as the robot approaches, cell by cell. */
+            /** A goal whose scan would bring less is no candidate [bits]: half a bit per cell of the minimum cluster. */
+            double minimumGain() const
+            {
+                return 0.5 * static_cast<double>(options.frontier.minClusterSize);
+            }
+
             bool targetExplored() const
             {
                 const double gain = grid.informationGain(targetGoal, gainRays());
-                if (std::getenv("SRM_DEBUG")) std::fprintf(stderr, "goal (%.2f %.2f) gain %.1f of %.1f robot (%.2f %.2f)\n", targetGoal.x(), targetGoal.y(), gain, targetGain, pose.x, pose.y);
-                return gain < std::max(0.2 * targetGain, 0.5 * static_cast<double>(options.frontier.minClusterSize));
+                return gain < std::max(0.2 * targetGain, minimumGain());
             }
 
             void execute()
             {
                 const double period = 1.0 / options.robot.scanRate;
                 newRoom = false;
+
                 while (!path.empty())
                 {
                     const StepOutcome outcome = advance(period);
@@ -1034,7 +1143,13 @@ namespace srm
                     }
                     scan();
                     if (outcome == StepOutcome::Arrived)
+                    {
+                        // Arrived and scanned: a goal that still promises half of what it did is unobservable from
+                        // here (what the gain model sees through is no line of sight for the laser).
+                        if (grid.informationGain(targetGoal, gainRays()) >= std::max(0.5 * targetGain, minimumGain()))
+                            blockCells(targetCells);
                         break;
+                    }
                     if (missionTime() >= options.missionTimeLimit)
                         break;
                     if (remainingPathBlocked())
@@ -1056,6 +1171,13 @@ namespace srm
                         break;
                     }
                 }
+            }
+
+            void blockCells(const std::vector<Index> &cells)
+            {
+                for (const Index &c : cells)
+                    blockedCells[grid.geometry().linear(c)] = 1;
+                ++result.metrics.clustersBlocked;
             }
 
             void finish(bool finished, const std::string &reason)
@@ -1317,6 +1439,8 @@ namespace srm
             field("blacklisted", std::to_string(m.blacklisted));
             field("planning_failures", std::to_string(m.planningFailures));
             field("collisions", std::to_string(m.collisions));
+            field("edges_invalidated", std::to_string(m.edgesInvalidated));
+            field("clusters_blocked", std::to_string(m.clustersBlocked));
             field("scans", std::to_string(m.scans));
             field("road_map_vertices", std::to_string(m.roadMapVertices));
             if (oracleLength)

@@ -236,6 +236,11 @@ namespace srm
                                   numberString(bridgeRadius));
         if (maxBridges < 1)
             throw InvalidArgument("RoadMapParams.maxBridges must be >= 1, got " + std::to_string(maxBridges));
+        if (!(neighbourRadius >= 0.0) || !std::isfinite(neighbourRadius))
+            throw InvalidArgument("RoadMapParams.neighbourRadius must be finite and >= 0 [m], got " +
+                                  numberString(neighbourRadius));
+        if (maxNeighbours < 1)
+            throw InvalidArgument("RoadMapParams.maxNeighbours must be >= 1, got " + std::to_string(maxNeighbours));
     }
 
     struct RoadMap::Impl
@@ -423,6 +428,34 @@ namespace srm
             }
         }
 
+        /** \brief Connect new vertex \a v to up to params.maxNeighbours more vertices within params.neighbourRadius,
+            nearest first (at most 2 maxNeighbours checks). */
+        void connectNeighbours(std::size_t v, const SegmentChecker &check, const RoadMapParams &params,
+                               GrowthStats &stats, EdgeValidity newEdgeValidity)
+        {
+            const Position p = position(v);
+            const Point q = toPoint(p);
+            int checks = 0, made = 0;
+            const unsigned k = static_cast<unsigned>(std::min<std::size_t>(size(), 4 * params.maxNeighbours + 4));
+            for (auto it = rtree.qbegin(bgi::nearest(q, k));
+                 it != rtree.qend() && checks < 2 * params.maxNeighbours && made < params.maxNeighbours; ++it)
+            {
+                const std::size_t u = it->second;
+                if (u == v || findEdge(u, v) != nullptr)
+                    continue;
+                if ((position(u) - p).norm() > params.neighbourRadius)
+                    break;
+                ++checks;
+                if (check)
+                    ++stats.segmentChecks;
+                if (check && !check(position(u), p))
+                    continue;
+                addEdge(u, v, newEdgeValidity, std::nullopt);
+                ++stats.neighbourEdges;
+                ++made;
+            }
+        }
+
         /** \brief After the deletion of edge u-v: when u and v are no longer connected, join their two components by the
             shortest free segment between a vertex near u or v of one and a vertex of the other, both within
             reconnectRadius, trying pairs shortest first (at most reconnectAttempts checks). Returns the edges made. */
@@ -505,6 +538,8 @@ namespace srm
                 ++stats.added;
                 if (params.bridgeRadius > 0.0)
                     bridge(v, check, params, stats, newEdgeValidity);
+                if (params.neighbourRadius > 0.0)
+                    connectNeighbours(v, check, params, stats, newEdgeValidity);
                 return v;
             }
             ++stats.droppedNoConnection;
@@ -898,6 +933,10 @@ namespace srm
                                        boost::predecessor_map(predecessor.data())
                                            .distance_map(distance.data())
                                            .weight_map(boost::get(&RoadMapEdge::cost, m.graph)));
+        // boost::dijkstra_shortest_paths leaves unreached vertices at numeric_limits<double>::max(), not infinity.
+        for (std::size_t v = 0; v < n; ++v)
+            if (v != source && predecessor[v] == v)
+                distance[v] = std::numeric_limits<double>::infinity();
         if (predecessors != nullptr)
             *predecessors = std::move(predecessor);
         return distance;

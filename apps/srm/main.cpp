@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -489,7 +490,7 @@ int main(int argc, char **argv)
 
     try
     {
-        ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+        ompl::msg::setLogLevel(std::getenv("SRM_OMPL_LOG") != nullptr ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
         if (mapsCmd->parsed())
             return runMaps(maps);
         if (exploreCmd->parsed())

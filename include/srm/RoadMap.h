@@ -91,6 +91,13 @@ namespace srm
         double bridgeRadius{0.0};
         /** \brief At most this many bridging edges per new vertex, >= 1. */
         int maxBridges{2};
+        /** \brief Beyond Alg. 1 (0 = off): a new vertex also connects to up to maxNeighbours more vertices within this
+            distance, nearest first, whose segments are free [m] (PRM's k-nearest connection). A tree's paths detour
+            through its branches; these short cuts make paths on G close to the shortest, at a few more edges per
+            vertex. */
+        double neighbourRadius{0.0};
+        /** \brief At most this many extra edges per new vertex (neighbourRadius), >= 1. */
+        int maxNeighbours{4};
 
         /** \brief Check the ranges above. \throw InvalidArgument naming the field and value. */
         void validate() const;
@@ -112,6 +119,8 @@ namespace srm
         std::size_t segmentChecks{0};
         /** \brief Bridging edges made (RoadMapParams::bridgeRadius). */
         std::size_t bridges{0};
+        /** \brief Extra edges made to neighbours (RoadMapParams::neighbourRadius). */
+        std::size_t neighbourEdges{0};
         /** \brief True when grow() added the scan origin as the root of an empty road map (not counted in added). */
         bool rootAdded{false};
     };

@@ -66,20 +66,25 @@ namespace srm
             FrontierMethod frontierMethod{FrontierMethod::Srm};
             /** \brief Frontier options; a cluster smaller than minClusterSize is no target. */
             FrontierOptions frontier;
-            /** \brief Road-map growth (Alg. 1), with bridging on (bridgeRadius 2 m): Alg. 1 alone grows a tree, which
-                lazy deletions of edges found blocked split for good, stranding the places beyond. */
+            /** \brief Road-map growth (Alg. 1), with bridging (bridgeRadius 2 m) and neighbour edges (up to 4 within
+                2.5 m) on: Alg. 1 alone grows a tree, whose paths detour through its branches and which lazy deletions
+                of edges found blocked split for good, stranding the places beyond. */
             RoadMapParams roadMap = []
             {
                 RoadMapParams p;
                 p.bridgeRadius = 2.0;
+                p.neighbourRadius = 2.5;
+                p.maxNeighbours = 4;
                 return p;
             }();
             /** \brief Clearances. The motions the robot executes are checked on the partial map with the robot radius
                 plus half a cell diagonal (the grid checkers measure to obstacle cell centres; this keeps the disc off
                 the cells' squares, which is what the ground truth's World::discFits() checks). Planning adds
-                planningMargin [m] to that, and the road map's growth growthMargin [m] more, both >= 0. A 0.9 m
-                door admits 0.2 + 0.035 + 0.03 + 0.05 = 0.315 m at 0.05 m/cell. */
-            double planningMargin{0.03};
+                planningMargin [m] to that (range noise thickens a wall by about a cell, which should not make the
+                robot's place invalid: one cell at the default 0.05 m/cell), and the road map's growth growthMargin
+                [m] more, both >= 0. At 0.05 m/cell that is 0.235 / 0.285 / 0.335 m for the 0.2 m robot; a 0.9 m door
+                admits them. Coarser grids need the margins scaled to their cells, or doors close. */
+            double planningMargin{0.05};
             double growthMargin{0.05};
             /** \brief "ground-truth" (the world's label layer), "geometric" (GeometricLabeller), or empty: the
                 ground truth when the world has a label layer, else geometric. */
@@ -175,6 +180,9 @@ namespace srm
             std::size_t blacklisted{0};
             std::size_t planningFailures{0};
             std::size_t collisions{0};  ///< executed motions overlapping ground-truth obstacles (should be 0)
+            std::size_t edgesInvalidated{0};  ///< road-map edges found blocked before decisions (srm planner)
+            std::size_t clustersBlocked{0};   ///< frontier clusters given up: the robot reached its goal and scanned,
+                                              ///< yet the goal still promised half its information (not observable)
             std::size_t scans{0};
             std::size_t roadMapVertices{0};
             bool finished{false};       ///< no reachable frontier cluster of the minimum size remains

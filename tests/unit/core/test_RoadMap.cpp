@@ -440,7 +440,7 @@ TEST(RoadMap, AStarMatchesDijkstraOnRandomGeometricGraphs)
             // Single-source distances agree with the pair query.
             const std::vector<double> all = map.distancesFrom(s);
             ASSERT_EQ(all.size(), map.vertexCount());
-            EXPECT_EQ(std::isfinite(all[t]), reference.has_value());
+            EXPECT_EQ(std::isfinite(all[t]), reference.has_value()) << all[t];
             if (reference)
             {
                 EXPECT_NEAR(all[t], reference->cost, 1e-9);

@@ -27,6 +27,7 @@
 #include "srm/DistanceField.h"
 #include "srm/Exceptions.h"
 #include "srm/Image.h"
+#include "srm/RayTracing.h"
 #include "srm/evaluation/Oracle.h"
 #include "srm/evaluation/Render.h"
 #include "srm/optimization/CEMPathOptimizer.h"
@@ -301,7 +302,7 @@ namespace srm
             Impl(const World &w, const ExplorationOptions &o)
               : world(&w)
               , options(validated(o))
-              , strategy(planners::createStrategy(o.strategy))
+              , strategy(makeStrategy(o))
               , laser(o.laser, o.seed)
               , rng(o.seed * 2654435761u + 97u)
               , grid(w.geometry(), o.sensorModel)
@@ -362,6 +363,17 @@ namespace srm
             {
                 o.validate();
                 return o;
+            }
+
+            static std::unique_ptr<planners::ExplorationStrategy> makeStrategy(const ExplorationOptions &o)
+            {
+                if (o.strategy == "srm")
+                {
+                    planners::SrmStrategyOptions so;
+                    so.lambda = o.lambda;
+                    return std::make_unique<planners::SrmStrategy>(so);
+                }
+                return planners::createStrategy(o.strategy);
             }
 
             static std::string defaultPlanner(const planners::ExplorationStrategy &s)
@@ -553,7 +565,7 @@ namespace srm
                         continue;
                     ++sources;
                     const double offset = (q - position()).norm();
-                    const std::vector<double> d = roadMap.distancesFrom(v);
+                    const std::vector<double> d = roadMap.distancesFrom(v, nullptr, true);
                     for (std::size_t k = 0; k < d.size(); ++k)
                         vertexDistance[k] = std::min(vertexDistance[k], d[k] + offset);
                 }
@@ -679,26 +691,39 @@ namespace srm
                 return out;
             }
 
-            /** Before a decision on G: mark Invalid the Unchecked edges that cells now known Occupied block (for the
-                planning radius). Lazy validation would find them one failed query at a time; Alg. 1 and bridging
-                make many edges through space that was unknown when they were added. Edges through Unknown cells
-                stay Unchecked (they are assumed free until seen). */
-            void invalidateBlockedEdges()
+            /** Before a decision on G, settle the Unchecked edges the map now decides: blocked by cells known
+                Occupied (for the planning radius) -> Invalid; free and through known cells only -> Valid. The others
+                cross Unknown cells and stay Unchecked. Lazy validation would find the blocked ones one failed query at
+                a time (Alg. 1, bridging and neighbour edges make many edges through space unknown when they were
+                added), and the candidates' distances on G use the Valid edges only, so that a goal seems near only
+                when a known way leads there. */
+            void settleKnownEdges()
             {
                 const auto si = planSetup->getSpaceInformation();
+                const GridGeometry &g = grid.geometry();
                 ob::ScopedState<> a(planSetup->getStateSpace()), b(planSetup->getStateSpace());
                 for (const auto &[u, v] : roadMap.edges())
                 {
                     const RoadMapEdge *e = roadMap.edge(u, v);
                     if (e->validity != EdgeValidity::Unchecked)
                         continue;
-                    planners::toState(*planSetup->getStateSpace(), roadMap.vertex(u).position, 0.0, a.get());
-                    planners::toState(*planSetup->getStateSpace(), roadMap.vertex(v).position, 0.0, b.get());
+                    const Position pu = roadMap.vertex(u).position, pv = roadMap.vertex(v).position;
+                    bool known = true;
+                    traverseSegment(g, pu, pv,
+                                    [&](const Index &c, double, double)
+                                    {
+                                        known = grid.state(c) != CellState::Unknown;
+                                        return known;
+                                    });
+                    planners::toState(*planSetup->getStateSpace(), pu, 0.0, a.get());
+                    planners::toState(*planSetup->getStateSpace(), pv, 0.0, b.get());
                     if (!si->checkMotion(a.get(), b.get()))
                     {
                         roadMap.addEdge(u, v, EdgeValidity::Invalid);
                         ++result.metrics.edgesInvalidated;
                     }
+                    else if (known)
+                        roadMap.edge(u, v)->validity = EdgeValidity::Valid;
                 }
             }
 
@@ -928,7 +953,7 @@ namespace srm
 
                 const auto tc = Clock::now();
                 if (plannerName == "srm")
-                    invalidateBlockedEdges();
+                    settleKnownEdges();
                 std::vector<double> vertexDistance;
                 planners::DecisionContext context;
                 context.robot = position();
@@ -949,7 +974,7 @@ namespace srm
                             return (a.position - b.position).norm();
                         auto it = fromVertex.find(*a.vertex);
                         if (it == fromVertex.end())
-                            it = fromVertex.emplace(*a.vertex, roadMap.distancesFrom(*a.vertex)).first;
+                            it = fromVertex.emplace(*a.vertex, roadMap.distancesFrom(*a.vertex, nullptr, true)).first;
                         const double d = it->second[*b.vertex];
                         return std::isfinite(d) ? d : 1e6;
                     };

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -96,6 +97,9 @@ namespace srm
                 throw InvalidArgument("SrmStrategyOptions.lambda must be finite and >= 0 [1/m], got " + number(lambda));
             if (optimizedCandidates < 1)
                 throw InvalidArgument("SrmStrategyOptions.optimizedCandidates must be >= 1, got 0");
+            if (!(minRoomInformation >= 0.0) || !std::isfinite(minRoomInformation))
+                throw InvalidArgument("SrmStrategyOptions.minRoomInformation must be finite and >= 0 [bits], got " +
+                                      number(minRoomInformation));
         }
 
         SrmStrategy::SrmStrategy(const SrmStrategyOptions &options) : options_(options)
@@ -117,7 +121,7 @@ namespace srm
             // Case 1: the nearest candidate of each room with frontiers.
             std::map<int, std::size_t> roomTarget;
             for (std::size_t i = 0; i < c.size(); ++i)
-                if (c[i].label && c[i].label->type == PlaceType::Room)
+                if (c[i].label && c[i].label->type == PlaceType::Room && c[i].information >= options_.minRoomInformation)
                 {
                     const auto it = roomTarget.find(c[i].label->regionId);
                     if (it == roomTarget.end() || c[i].distance < c[it->second].distance)
@@ -153,7 +157,7 @@ namespace srm
                                   " rooms in TSP order)"};
             }
 
-            // Case 2: only connections (or unlabelled places) have frontiers.
+            // Case 2: only connections, unlabelled places or room slivers have frontiers.
             lastRoomCase_ = false;
             order_.clear();
             std::vector<std::size_t> ranked(c.size());

@@ -84,9 +84,11 @@ namespace srm
         struct UsableEdge
         {
             const Graph *graph{nullptr};
+            bool validOnly{false};
             bool operator()(const EdgeDescriptor &e) const
             {
-                return (*graph)[e].validity != EdgeValidity::Invalid;
+                const EdgeValidity v = (*graph)[e].validity;
+                return validOnly ? v == EdgeValidity::Valid : v != EdgeValidity::Invalid;
             }
         };
 
@@ -921,14 +923,15 @@ namespace srm
         return result;
     }
 
-    std::vector<double> RoadMap::distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors) const
+    std::vector<double> RoadMap::distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors,
+                                               bool validOnly) const
     {
         const Impl &m = impl();
         m.checkVertex(source);
         const std::size_t n = m.size();
         std::vector<std::size_t> predecessor(n);
         std::vector<double> distance(n, std::numeric_limits<double>::infinity());
-        const boost::filtered_graph<Graph, UsableEdge> usable(m.graph, UsableEdge{&m.graph});
+        const boost::filtered_graph<Graph, UsableEdge> usable(m.graph, UsableEdge{&m.graph, validOnly});
         boost::dijkstra_shortest_paths(usable, source,
                                        boost::predecessor_map(predecessor.data())
                                            .distance_map(distance.data())

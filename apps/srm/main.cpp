@@ -108,6 +108,7 @@ namespace
         bool noCompute{false};
         bool quiet{false};
         bool noOracle{false};
+        double lambda{0.2};
     };
 
     /** The world of --map: an embedded map by name (rendered at --resolution, with its label layer and start), or
@@ -168,6 +169,7 @@ namespace
         e.labeller = o.labeller;
         e.seed = seed;
         e.missionTimeLimit = o.timeLimit;
+        e.lambda = o.lambda;
         e.start = parseStart(o.start);
         e.countComputeTime = !o.noCompute;
         if (o.noOptimize)
@@ -438,6 +440,10 @@ namespace
             ->check(CLI::Range(0, 200))
             ->capture_default_str();
         cmd->add_option("--scale", o.scale, "Pixels per cell of the pictures")->check(CLI::Range(1, 8))->capture_default_str();
+        cmd->add_option("--lambda", o.lambda,
+                        "lambda of the path reward I exp(-lambda l) (CEM and the srm strategy's Case 2) [1/m]")
+            ->check(CLI::Range(0.0, 100.0))
+            ->capture_default_str();
         cmd->add_flag("--no-optimize", o.noOptimize, "Do not refine paths with CEM (srm refines them by default)");
         cmd->add_flag("--optimize", o.optimize, "Refine every strategy's paths with CEM");
         cmd->add_flag("--no-compute-time", o.noCompute,

@@ -273,8 +273,10 @@ namespace srm
         std::optional<RoadMapPath> dijkstra(std::size_t start, std::size_t goal) const;
         /** \brief Single-source Dijkstra on the edge costs, skipping Invalid edges: the cost from \a source to every
             vertex (infinity when unreachable), and optionally each vertex's predecessor (itself when unreached or
-            the source). \throw InvalidArgument when \a source is not a vertex. */
-        std::vector<double> distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors = nullptr) const;
+            the source). With \a validOnly, only Valid edges are used (not the Unchecked ones either).
+            \throw InvalidArgument when \a source is not a vertex. */
+        std::vector<double> distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors = nullptr,
+                                          bool validOnly = false) const;
 
         /** \brief Beyond the paper: when lazy validation in findPath() deletes an edge whose two ends are then no longer
             connected (G is a tree under Alg. 1, so every deletion splits it), join the two parts again by the

@@ -170,18 +170,25 @@ namespace srm
             /** \brief Case 2: how many candidates, best first by information exp(-lambda distance), get an optimized
                 path (DecisionContext::optimizedPath) before the best reward is taken, >= 1. */
             unsigned int optimizedCandidates{3};
+            /** \brief Case 1 counts a room as one with frontiers only when one of its candidates promises at least this
+                much information [bits], >= 0; below it a room's slivers compete in Case 2 by information and distance.
+                0 (default) is the paper's rule. (Measured on the four test maps: 100 bits made paths longer, as
+                Case 2's I exp(-lambda l) then sends the robot to far informative places.) */
+            double minRoomInformation{0.0};
             /** \brief \throw InvalidArgument naming the field and its value. */
             void validate() const;
         };
 
         /** \brief The paper's hierarchical decision (Sec. IV-D).
-            Case 1, some candidates lie in rooms (label Room): the rooms with frontiers are visited in an order that
+            Case 1, some candidates lie in rooms (label Room) and promise at least minRoomInformation: those rooms are
+            visited in an order that
             minimises travel: a TSP path over one target per room (the room's nearest candidate), starting at the
             robot, by nearest neighbour and 2-opt (tspOrder()), with the robot-to-room distances the candidates'
             path distances and the room-to-room distances DecisionContext::distanceBetween. The order is kept
             between decisions and recomputed only when the room being visited has no frontier left or a room
             appears or disappears; the target is the current room's nearest candidate.
-            Case 2, only connections (or unlabelled places) have frontiers: the candidate maximising
+            Case 2, otherwise (only connections, unlabelled places or room slivers have frontiers): the candidate
+            maximising
             I(P_opt) exp(-lambda l(P_opt)) among the optimizedCandidates best by information exp(-lambda distance).
             Paths are planned on the road map with the SRM planner and refined by CEM (the loop's defaults). */
         class SrmStrategy final : public ExplorationStrategy

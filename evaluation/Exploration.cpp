@@ -580,6 +580,7 @@ namespace srm
                 const GridGeometry &g = grid.geometry();
                 const GainRays rays = gainRays();
                 const double minGain = minimumGain();
+                std::map<std::size_t, double> gainCache;  // per vertex, for clusters seen from the same vertices
                 const bool onGraph = plannerName == "srm";
                 if (onGraph)
                 {
@@ -604,14 +605,14 @@ namespace srm
                     double best = std::numeric_limits<double>::infinity();
                     if (onGraph)
                     {
-                        // The goal is the vertex seeing the cluster that is nearest to its cells (a scan there
-                        // reveals what lies behind the frontier); of those within 0.3 m of the nearest, the one
-                        // nearest to the robot on G.
+                        // Of the 12 vertices seeing the cluster nearest to its cells, the one nearest to the robot on
+                        // G whose scan promises at least half of the best of them (and the minimum gain): the robot
+                        // stops at the door of a room it can see into rather than walking to the far wall.
                         std::vector<std::size_t> seeing = cluster.vertices;
                         if (seeing.empty())
                             seeing = roadMap.nearestK(cluster.centroid, 8);
                         std::vector<std::pair<double, std::size_t>> near;
-                        const std::size_t stride = std::max<std::size_t>(1, cluster.cells.size() / 64);
+                        const std::size_t stride = std::max<std::size_t>(1, cluster.cells.size() / 32);
                         for (const std::size_t v : seeing)
                         {
                             if (v >= vertexDistance.size() || !std::isfinite(vertexDistance[v]))
@@ -621,25 +622,24 @@ namespace srm
                                 continue;
                             double df = std::numeric_limits<double>::infinity();
                             for (std::size_t k = 0; k < cluster.cells.size(); k += stride)
-                                df = std::min(df, (g.cellCenter(cluster.cells[k]) - p).norm());
+                                df = std::min(df, (g.cellCenter(cluster.cells[k]) - p).squaredNorm());
                             near.emplace_back(df, v);
                         }
-                        // Of the vertices seeing the cluster, the one nearest to the robot on G whose scan promises at
-                        // least half of the best of them (and the minimum gain): the robot stops at the door of a
-                        // room it can see into rather than walking to the far wall. The 12 vertices nearest to the
-                        // frontier are rated.
-                        std::sort(near.begin(), near.end());
-                        if (near.size() > 12)
-                            near.resize(12);
-                        std::vector<std::pair<double, std::size_t>> rated;
+                        const std::size_t rated = std::min<std::size_t>(12, near.size());
+                        std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(rated), near.end());
+                        std::vector<std::pair<double, std::size_t>> gains;
                         double top = 0.0;
-                        for (const auto &[df, v] : near)
+                        for (std::size_t k = 0; k < rated; ++k)
                         {
-                            const double info = grid.informationGain(roadMap.vertex(v).position, rays);
-                            rated.emplace_back(info, v);
+                            const auto it = gainCache.find(near[k].second);
+                            const double info = it != gainCache.end() ?
+                                                    it->second :
+                                                    (gainCache[near[k].second] =
+                                                         grid.informationGain(roadMap.vertex(near[k].second).position, rays));
+                            gains.emplace_back(info, near[k].second);
                             top = std::max(top, info);
                         }
-                        for (const auto &[info, v] : rated)
+                        for (const auto &[info, v] : gains)
                             if (info >= std::max(minGain, 0.5 * top) &&
                                 (vertexDistance[v] < best || (vertexDistance[v] == best && c.vertex && v < *c.vertex)))
                             {

@@ -29,6 +29,18 @@ target_link_libraries(bench_path_optimization PRIVATE srm_optimization srm_evalu
 srm_set_warnings(bench_path_optimization)
 set_target_properties(bench_path_optimization PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
+# SRM vs OMPL planners with ompl::tools::Benchmark: one OMPL benchmark log per query (scripts/ompl_benchmark_db.sh).
+add_executable(srm_ompl_benchmark ompl_benchmark.cpp)
+target_link_libraries(srm_ompl_benchmark PRIVATE srm_planners srm_evaluation)
+srm_set_warnings(srm_ompl_benchmark)
+set_target_properties(srm_ompl_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Full explorations (issue 6 section 6, the paper's Fig. 8 / Tables I and II): strategies x maps x seeds.
+add_executable(bench_exploration bench_exploration.cpp)
+target_link_libraries(bench_exploration PRIVATE srm_evaluation)
+srm_set_warnings(bench_exploration)
+set_target_properties(bench_exploration PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 # Smoke runs, so that the benchmark programs keep working (ctest -L benchmark-smoke; timings here mean nothing).
 if(SRM_BUILD_TESTS)
     add_test(NAME smoke_bench_occupancy_grid COMMAND bench_occupancy_grid --benchmark_min_time=0.001)
@@ -47,5 +59,18 @@ if(SRM_BUILD_TESTS)
     add_test(NAME smoke_bench_path_optimization_bad_option COMMAND bench_path_optimization --lambda -1)
     set_tests_properties(smoke_bench_path_optimization_bad_option PROPERTIES WILL_FAIL TRUE)
     set_tests_properties(smoke_bench_path_optimization smoke_bench_path_optimization_bad_option PROPERTIES
+        LABELS benchmark-smoke TIMEOUT 300)
+    add_test(NAME smoke_bench_exploration COMMAND bench_exploration --maps map1 --seeds 1 --strategies srm,nearest
+        --quiet --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_exploration.csv)
+    add_test(NAME smoke_bench_exploration_bad_option COMMAND bench_exploration --strategies srm,frontier)
+    set_tests_properties(smoke_bench_exploration_bad_option PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_bench_exploration smoke_bench_exploration_bad_option PROPERTIES
+        LABELS benchmark-smoke TIMEOUT 300)
+    add_test(NAME smoke_srm_ompl_benchmark COMMAND srm_ompl_benchmark --maps map1 --queries 1 --runs 1 --time 0.1
+        --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark)
+    add_test(NAME smoke_srm_ompl_benchmark_bad_option COMMAND srm_ompl_benchmark --maps map9 --out
+        ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_bad)
+    set_tests_properties(smoke_srm_ompl_benchmark_bad_option PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_srm_ompl_benchmark smoke_srm_ompl_benchmark_bad_option PROPERTIES
         LABELS benchmark-smoke TIMEOUT 300)
 endif()

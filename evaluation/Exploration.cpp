@@ -378,11 +378,7 @@ namespace srm
 
             static std::string defaultPlanner(const planners::ExplorationStrategy &s)
             {
-                if (s.name() == "srm")
-                    return "srm";
-                if (s.name() == "combined")
-                    return "rrtstar";
-                return "grid";
+                return s.defaultPlanner();
             }
 
             static std::unique_ptr<SemanticLabeller> makeLabeller(const World &w, const ExplorationOptions &o)

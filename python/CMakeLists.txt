@@ -7,6 +7,8 @@ pybind11_add_module(_srm
     src/module.cpp
     src/core.cpp
     src/evaluation.cpp
+    src/semantic.cpp
+    src/exploration.cpp
 )
 target_link_libraries(_srm PRIVATE srm_evaluation srm_planners)
 # pybind11's and Python's include directories come from imported targets, hence SYSTEM: our warnings apply to our

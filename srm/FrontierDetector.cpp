@@ -21,6 +21,9 @@ namespace srm
     {
         /** \brief Side of the blocks in which map changes are gathered for re-opening [cells]. */
         constexpr int reopenBlockSize = 4;
+        /** \brief Side of the blocks of the frontier-cell map (counts of frontier cells) that the scope test reads
+            [cells]. */
+        constexpr int frontierBlockSize = 16;
         /** \brief Upper bound of the number of rays around a vertex. */
         constexpr double maxRays = 1e7;
     }  // namespace magic
@@ -131,7 +134,8 @@ namespace srm
             std::vector<std::vector<Index>> clusters_;
         };
 
-        /** Move the clusters of at least the minimum size into \a result (with their vertex lists when given);
+        /** Move the clusters of at least the minimum size into \a result (when vertex lists are given, only those
+            with a vertex, with their lists);
             returns, for each cluster id, its index in result.clusters or -1. */
         std::vector<int> emitClusters(std::vector<std::vector<Index>> &clusters,
                                       std::vector<std::vector<std::size_t>> *vertices, const GridGeometry &g,
@@ -146,13 +150,19 @@ namespace srm
                     continue;
                 }
                 FrontierCluster cluster;
+                if (vertices != nullptr)
+                {
+                    // SRM: only the clusters some vertex sees (the scope test and the re-check triggers grow
+                    // others).
+                    if (id >= vertices->size() || (*vertices)[id].empty())
+                        continue;
+                    cluster.vertices = std::move((*vertices)[id]);
+                }
                 cluster.cells = std::move(clusters[id]);
                 Position sum(0.0, 0.0);
                 for (const Index &c : cluster.cells)
                     sum += g.cellCenter(c);
                 cluster.centroid = sum / static_cast<double>(cluster.cells.size());
-                if (vertices != nullptr && id < vertices->size())
-                    cluster.vertices = std::move((*vertices)[id]);
                 index[id] = static_cast<int>(result.clusters.size());
                 result.clusters.push_back(std::move(cluster));
             }
@@ -247,7 +257,8 @@ namespace srm
             {
                 None = 0,     // not cast by this detector (or forgotten)
                 Cast = 1,     // reach, hits, cells and watch are valid
-                Outside = 2   // outside the grid: never sees anything
+                Outside = 2,  // outside the grid: never sees anything
+                Skipped = 3   // closed without casting: no frontier cell of a reported cluster within its scope
             };
             Kind kind{None};
             // The open flag this detector left (the caller may change it in between).
@@ -300,6 +311,23 @@ namespace srm
         std::vector<std::uint64_t> growBits;
         std::vector<std::size_t> growWords;
         std::vector<View> views;
+
+        // The frontier-cell map (with a change source): per cell 1 when it was a frontier cell at the last update
+        // (the cells of the changed boxes grown by one are tested again at each call), per block of
+        // frontierBlockSize^2 cells the number of such cells; the cells that became frontier cells at this call.
+        std::vector<std::uint8_t> frontierFlag;
+        // Per frontier block, its frontier cells (by the map); per frontier cell, its place in that list.
+        std::vector<std::vector<std::uint32_t>> blockCells;
+        std::vector<std::uint32_t> placeInBlock;
+        int fBlocksX{0}, fBlocksY{0};
+        std::vector<std::uint32_t> newFrontier;
+        // Per call: the frontier blocks of the reported clusters with a new frontier cell (re-check triggers of the
+        // skipped vertices), and a cache of the frontier blocks' "has a cell of a reported cluster".
+        std::vector<std::uint32_t> fBlockStamp;
+        std::vector<std::uint8_t> fBlockReported;  // bit 0: cached, bit 1: reported, bit 2: triggered
+        std::uint32_t fStamp{0};
+        std::vector<std::size_t> triggeredBlocks;
+        std::vector<std::uint8_t> clusterTriggered;
 
         // Scratch of the casts.
         std::vector<Hit> newHits;
@@ -452,6 +480,290 @@ namespace srm
             }
             else
                 shadow.clear();
+            const int fb = magic::frontierBlockSize;
+            fBlocksX = (g.width + fb - 1) / fb;
+            fBlocksY = (g.height + fb - 1) / fb;
+            const std::size_t fBlocks = static_cast<std::size_t>(fBlocksX) * static_cast<std::size_t>(fBlocksY);
+            blockCells.assign(fBlocks, {});
+            placeInBlock.assign(g.cellCount(), 0);
+            fBlockStamp.assign(fBlocks, 0);
+            fBlockReported.assign(fBlocks, 0);
+            fStamp = 0;
+            frontierFlag.assign(g.cellCount(), 0);
+            newFrontier.clear();
+            const int fn = neighbourCount(options.frontierConnectivity);
+            for (int y = 0; y < g.height; ++y)
+                for (int x = 0; x < g.width; ++x)
+                {
+                    const Index c(x, y);
+                    const std::size_t i = g.linear(c);
+                    if (grid.state(i) == CellState::Free && freeCellIsFrontier(grid, g, c, i, fn))
+                    {
+                        frontierFlag[i] = 1;
+                        addFrontierCell(frontierBlockOf(x, y), i);
+                    }
+                }
+        }
+
+        void addFrontierCell(std::size_t b, std::size_t i)
+        {
+            placeInBlock[i] = static_cast<std::uint32_t>(blockCells[b].size());
+            blockCells[b].push_back(static_cast<std::uint32_t>(i));
+        }
+
+        std::size_t frontierBlockOf(int x, int y) const
+        {
+            return static_cast<std::size_t>(y / magic::frontierBlockSize) * static_cast<std::size_t>(fBlocksX) +
+                   static_cast<std::size_t>(x / magic::frontierBlockSize);
+        }
+
+        /** Test again the cells of the changed boxes (grown by one cell: a cell's frontier test reads its
+            neighbours) for being frontier cells; those that became one go to newFrontier. */
+        void updateFrontierMap(const OccupancyGrid &grid, const FrontierOptions &options, FrontierStats &stats)
+        {
+            const GridGeometry &g = grid.geometry();
+            const int fn = neighbourCount(options.frontierConnectivity);
+            newFrontier.clear();
+            for (const std::size_t b : dirtyList)
+            {
+                const int x0 = std::max(dirtyMin[b].x() - 1, 0), y0 = std::max(dirtyMin[b].y() - 1, 0);
+                const int x1 = std::min(dirtyMax[b].x() + 1, g.width - 1);
+                const int y1 = std::min(dirtyMax[b].y() + 1, g.height - 1);
+                for (int y = y0; y <= y1; ++y)
+                    for (int x = x0; x <= x1; ++x)
+                    {
+                        ++stats.cellsVisited;
+                        const Index c(x, y);
+                        const std::size_t i = g.linear(c);
+                        const std::uint8_t f =
+                            grid.state(i) == CellState::Free && freeCellIsFrontier(grid, g, c, i, fn) ? 1 : 0;
+                        if (f == frontierFlag[i])
+                            continue;
+                        frontierFlag[i] = f;
+                        if (f != 0)
+                        {
+                            addFrontierCell(frontierBlockOf(x, y), i);
+                            newFrontier.push_back(static_cast<std::uint32_t>(i));
+                        }
+                        else
+                        {
+                            // Swap-remove from its block's list.
+                            std::vector<std::uint32_t> &list = blockCells[frontierBlockOf(x, y)];
+                            const std::uint32_t place = placeInBlock[i];
+                            list[place] = list.back();
+                            placeInBlock[list[place]] = place;
+                            list.pop_back();
+                        }
+                    }
+            }
+        }
+
+        /** Start the call's cache of the frontier blocks. */
+        void beginFrontierBlocks()
+        {
+            if (++fStamp == 0)
+            {
+                std::fill(fBlockStamp.begin(), fBlockStamp.end(), 0u);
+                fStamp = 1;
+            }
+            triggeredBlocks.clear();
+            clusterTriggered.clear();
+        }
+
+        std::uint8_t &frontierBlockState(std::size_t b)
+        {
+            if (fBlockStamp[b] != fStamp)
+            {
+                fBlockStamp[b] = fStamp;
+                fBlockReported[b] = 0;
+            }
+            return fBlockReported[b];
+        }
+
+        /** Is the frontier cell \a i (by the map) in a reported cluster (classifying it when minClusterSize > 1)? */
+        bool cellReported(const OccupancyGrid &grid, std::size_t i, const FrontierOptions &options,
+                          FrontierStats &stats)
+        {
+            if (options.minClusterSize <= 1)
+                return true;  // every frontier cell is in a reported cluster
+            const int id = labels.classify(grid, grid.geometry().fromLinear(i), i, options, stats);
+            return id >= 0 && labels.clusters()[static_cast<std::size_t>(id)].size() >= options.minClusterSize;
+        }
+
+        /** The re-check triggers: the frontier blocks of every reported cluster with a cell in newFrontier (a
+            reported cluster without one is made of cells that were frontier cells at the previous call, so it is
+            part of a cluster that was reported then: it cannot make a skipped vertex see more). */
+        void collectTriggers(const OccupancyGrid &grid, const FrontierOptions &options, FrontierStats &stats)
+        {
+            const GridGeometry &g = grid.geometry();
+            auto trigger = [&](int x, int y)
+            {
+                const std::size_t b = frontierBlockOf(x, y);
+                std::uint8_t &state = frontierBlockState(b);
+                if ((state & 4u) == 0)
+                {
+                    state = static_cast<std::uint8_t>(state | 4u);
+                    triggeredBlocks.push_back(b);
+                }
+            };
+            for (const std::uint32_t i : newFrontier)
+            {
+                if (frontierFlag[i] == 0)
+                    continue;
+                const Index c = g.fromLinear(i);
+                if (options.minClusterSize <= 1)
+                {
+                    // Every frontier cell is reported: a new one is the only thing a skipped vertex may now see.
+                    trigger(c.x(), c.y());
+                    continue;
+                }
+                const int id = labels.classify(grid, c, i, options, stats);
+                if (id < 0)
+                    continue;
+                const auto cid = static_cast<std::size_t>(id);
+                const auto &clusterCells = labels.clusters()[cid];
+                if (clusterCells.size() < options.minClusterSize)
+                    continue;
+                if (cid >= clusterTriggered.size())
+                    clusterTriggered.resize(cid + 1, 0);
+                if (clusterTriggered[cid] != 0)
+                    continue;
+                clusterTriggered[cid] = 1;
+                for (const Index &cell : clusterCells)
+                    trigger(cell.x(), cell.y());
+            }
+        }
+
+        /** Bounds of frontier block \a b [m]. */
+        void frontierBlockRect(const GridGeometry &g, std::size_t b, Position &lo, Position &hi) const
+        {
+            const double side = g.resolution * magic::frontierBlockSize;
+            const auto bx = static_cast<double>(b % static_cast<std::size_t>(fBlocksX));
+            const auto by = static_cast<double>(b / static_cast<std::size_t>(fBlocksX));
+            lo = g.origin + side * Position(bx, by);
+            hi = lo + Position(side, side);
+        }
+
+        /** The scope test's radius: scopeRadius, with a margin for rounding (a larger radius only casts more). */
+        static double scopeTestRadius(const FrontierOptions &options)
+        {
+            return options.scopeRadius * (1.0 + 1e-9) + 1e-9;
+        }
+
+        /** Does a triggered block meet the scope disc of \a p? */
+        bool triggeredNear(const GridGeometry &g, const Position &p, const FrontierOptions &options) const
+        {
+            const double radius = scopeTestRadius(options);
+            Position lo, hi;
+            for (const std::size_t b : triggeredBlocks)
+            {
+                frontierBlockRect(g, b, lo, hi);
+                if (distanceToRect(p, lo, hi) <= radius)
+                    return true;
+            }
+            return false;
+        }
+
+        /** The frontier blocks that may hold a cell within \a radius of \a p: [bx0, bx1] x [by0, by1] (empty when
+            bx0 > bx1 or by0 > by1, or \a p is not finite). */
+        void frontierBlockRange(const GridGeometry &g, const Position &p, double radius, int &bx0, int &bx1, int &by0,
+                                int &by1) const
+        {
+            bx0 = by0 = 0;
+            bx1 = by1 = -1;
+            if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
+                return;
+            const double side = g.resolution * magic::frontierBlockSize;
+            auto range = [&](double lo, double hi, int count, int &from, int &to)
+            {
+                from = static_cast<int>(std::clamp(std::floor(lo / side), -1.0, static_cast<double>(count)));
+                to = static_cast<int>(std::clamp(std::floor(hi / side), -1.0, static_cast<double>(count)));
+                from = std::max(from, 0);
+                to = std::min(to, count - 1);
+            };
+            range(p.x() - radius - g.origin.x(), p.x() + radius - g.origin.x(), fBlocksX, bx0, bx1);
+            range(p.y() - radius - g.origin.y(), p.y() + radius - g.origin.y(), fBlocksY, by0, by1);
+        }
+
+        /** Is cell \a i within \a radius of \a p (distance from p to the cell's square)? */
+        static bool cellWithin(const GridGeometry &g, std::size_t i, const Position &p, double radius)
+        {
+            const Index c = g.fromLinear(i);
+            const double half = 0.5 * g.resolution;
+            const Position centre = g.cellCenter(c);
+            const double dx = std::max(std::abs(p.x() - centre.x()) - half, 0.0);
+            const double dy = std::max(std::abs(p.y() - centre.y()) - half, 0.0);
+            return dx * dx + dy * dy <= radius * radius;
+        }
+
+        /** The scope test: is a frontier cell of a reported cluster (by the frontier-cell map) within scopeRadius
+            of \a p? Every cell a ray from p passes is, so when none is, p sees no reported cluster. */
+        bool reportedInScope(const OccupancyGrid &grid, const Position &p, const FrontierOptions &options,
+                             FrontierStats &stats)
+        {
+            const GridGeometry &g = grid.geometry();
+            const double radius = scopeTestRadius(options);
+            int bx0 = 0, bx1 = 0, by0 = 0, by1 = 0;
+            frontierBlockRange(g, p, radius, bx0, bx1, by0, by1);
+            for (int by = by0; by <= by1; ++by)
+                for (int bx = bx0; bx <= bx1; ++bx)
+                {
+                    const std::size_t b =
+                        static_cast<std::size_t>(by) * static_cast<std::size_t>(fBlocksX) + static_cast<std::size_t>(bx);
+                    const std::vector<std::uint32_t> &list = blockCells[b];
+                    if (list.empty())
+                        continue;
+                    Position lo, hi;
+                    frontierBlockRect(g, b, lo, hi);
+                    if (distanceToRect(p, lo, hi) > radius)
+                        continue;
+                    std::uint8_t &state = frontierBlockState(b);
+                    if ((state & 1u) == 0)
+                    {
+                        // Cache: does the block hold a cell of a reported cluster?
+                        bool any = false;
+                        for (std::size_t k = 0; k < list.size() && !any; ++k)
+                        {
+                            ++stats.cellsVisited;
+                            any = cellReported(grid, list[k], options, stats);
+                        }
+                        state = static_cast<std::uint8_t>(state | 1u | (any ? 2u : 0u));
+                    }
+                    if ((state & 2u) == 0)
+                        continue;
+                    const double fx = std::max(std::abs(p.x() - lo.x()), std::abs(p.x() - hi.x()));
+                    const double fy = std::max(std::abs(p.y() - lo.y()), std::abs(p.y() - hi.y()));
+                    if (std::hypot(fx, fy) <= radius)
+                        return true;  // the whole block is within the scope
+                    for (const std::uint32_t i : list)
+                    {
+                        ++stats.cellsVisited;
+                        if (cellWithin(g, i, p, radius) && cellReported(grid, i, options, stats))
+                            return true;
+                    }
+                }
+            return false;
+        }
+
+        /** Close \a view without casting (no reported cluster within its scope): nothing is kept. */
+        static void skip(View &view, const Position &p)
+        {
+            view.kind = View::Skipped;
+            view.position = p;
+            view.leftOpen = false;
+            view.blind = false;
+            std::vector<float>().swap(view.reach);
+            std::vector<Hit>().swap(view.hits);
+            std::vector<std::uint32_t>().swap(view.cells);
+            std::vector<std::uint64_t>().swap(view.watch);
+        }
+
+        /** Would update() cast rays of \a view (its watch set meets a block of the changes it follows)? */
+        bool needsUpdate(const View &view, bool growOnly) const
+        {
+            const std::vector<std::uint64_t> &bitSet = growOnly ? growBits : dirtyBits;
+            const std::vector<std::size_t> &words = growOnly ? growWords : dirtyWords;
+            return view.kind == View::Cast && !words.empty() && watchMeets(view, bitSet, words);
         }
 
         /** TrackGrid: mark the cells whose state differs from the previous call's (64 cells at a time). */
@@ -932,6 +1244,9 @@ namespace srm
             if (m.views.size() > n)
                 m.views.resize(n);
             m.views.resize(n);
+            m.updateFrontierMap(grid, options_, stats);
+            m.beginFrontierBlocks();
+            m.collectTriggers(grid, options_, stats);
         }
 
         for (std::size_t v = 0; v < n; ++v)
@@ -980,9 +1295,35 @@ namespace srm
                 ++stats.verticesReopened;
                 view.kind = Impl::View::None;
             }
-            bool cast = false;
-            if (view.kind == Impl::View::None)
+            // The scope test: a vertex with no frontier cell of a reported cluster within scopeRadius sees none; it
+            // is closed without casting, and re-checked when a reported cluster with a new cell comes near.
+            auto skipped = [&]
             {
+                Impl::skip(view, vertex.position);
+                if (vertex.open)
+                    ++stats.verticesClosed;
+                vertex.open = false;
+                vertex.informationGain = 0.0;
+            };
+            bool cast = false;
+            if (view.kind == Impl::View::Skipped)
+            {
+                if (!m.triggeredNear(g, vertex.position, options_) ||
+                    !m.reportedInScope(grid, vertex.position, options_, stats))
+                {
+                    skipped();
+                    continue;
+                }
+                m.fullCast(grid, view, vertex.position, options_, stats);
+                cast = true;
+            }
+            else if (view.kind == Impl::View::None)
+            {
+                if (!m.reportedInScope(grid, vertex.position, options_, stats))
+                {
+                    skipped();
+                    continue;
+                }
                 m.fullCast(grid, view, vertex.position, options_, stats);
                 cast = true;
             }
@@ -991,6 +1332,11 @@ namespace srm
                 // A closed vertex follows only the growing changes: its view may keep cells it no longer sees, so
                 // when that superset meets a reported cluster, it is cast again in full before being re-opened.
                 const bool closed = !vertex.open;
+                if (m.needsUpdate(view, closed) && !m.reportedInScope(grid, vertex.position, options_, stats))
+                {
+                    skipped();
+                    continue;
+                }
                 cast = m.update(grid, view, closed, options_, stats);
                 if (closed && m.anyReported(grid, view.cells, options_, stats))
                 {

@@ -39,6 +39,7 @@ srm_add_test(test_SemanticMap unit/core/test_SemanticMap.cpp srm_core)
 srm_add_test(test_GridValidityChecker unit/planners/test_GridValidityChecker.cpp srm_planners)
 srm_add_test(test_FootprintValidityChecker unit/planners/test_FootprintValidityChecker.cpp srm_planners)
 srm_add_test(test_GridSetup unit/planners/test_GridSetup.cpp srm_planners)
+srm_add_test(test_ExplorationStrategy unit/planners/test_ExplorationStrategy.cpp srm_planners)
 
 # optimization
 srm_add_test(test_PathReward unit/optimization/test_PathReward.cpp srm_optimization srm_evaluation)
@@ -60,6 +61,7 @@ srm_add_test(test_GeometricLabellerAccuracy unit/evaluation/test_GeometricLabell
 srm_add_test(test_Oracle unit/evaluation/test_Oracle.cpp srm_evaluation)
 srm_add_integration_test(test_RoadMapOnTour integration/test_RoadMapOnTour.cpp srm_evaluation srm_planners)
 srm_add_integration_test(test_FrontierOnTour integration/test_FrontierOnTour.cpp srm_evaluation)
+srm_add_integration_test(test_Exploration integration/test_Exploration.cpp srm_evaluation)
 
 # command-line program: exit codes and output
 add_test(NAME cli_maps COMMAND srm_cli maps)
@@ -74,6 +76,25 @@ add_test(NAME cli_maps_unwritable_dir COMMAND srm_cli maps --render /proc/srm-ca
 set_tests_properties(cli_maps_bad_resolution cli_maps_unwritable_dir PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(cli_maps cli_help cli_maps_help cli_unknown_subcommand cli_maps_render cli_maps_export
     cli_maps_bad_resolution cli_maps_unwritable_dir PROPERTIES LABELS cli)
+
+# srm explore / srm compare: exit codes and what they leave behind (tests/cli/CheckExplore.cmake, arguments
+# separated by '|'; a failing run must exit non-zero *and* leave no output folder, which WILL_FAIL alone cannot check).
+function(srm_add_cli_explore_test name mode args)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DSRM=$<TARGET_FILE:srm_cli>
+        -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name} -DMODE=${mode} "-DARGS=${args}" ${ARGN}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/CheckExplore.cmake)
+    set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 300)
+endfunction()
+srm_add_cli_explore_test(cli_explore_map1 success "explore|--map|map1|--quiet|--frames|2"
+    "-DEXPECT=metrics.json|timeseries.csv|trajectory.csv|decisions.csv|final.png|frames")
+srm_add_cli_explore_test(cli_explore_unknown_map fail "explore|--map|nosuchmap|--quiet")
+srm_add_cli_explore_test(cli_explore_unknown_strategy fail "explore|--map|map1|--strategy|bogus|--quiet")
+srm_add_cli_explore_test(cli_explore_start_in_wall fail "explore|--map|map1|--start|0,0|--quiet")
+srm_add_cli_explore_test(cli_explore_start_not_numbers fail "explore|--map|map1|--start|a,b|--quiet")
+srm_add_cli_explore_test(cli_explore_negative_time_limit fail "explore|--map|map1|--time-limit|-5|--quiet")
+srm_add_cli_explore_test(cli_explore_refuses_foreign_out refused "explore|--map|map1|--quiet|--frames|0|--no-oracle")
+srm_add_cli_explore_test(cli_compare_map4 success "compare|--map|map4|--strategies|nearest,srm|--quiet"
+    "-DEXPECT=summary.csv")
 
 # An outside program built against the installed package (examples/), as an OMPL application would.
 add_test(NAME install_consumer

@@ -198,6 +198,16 @@ namespace
         }
     }
 
+    /** Refuse an --out that exists and is neither an empty folder nor an earlier output, before any work. */
+    void checkOutFolder(const std::filesystem::path &dir)
+    {
+        namespace fs = std::filesystem;
+        if (fs::exists(dir) && !(fs::is_directory(dir) && (fs::is_empty(dir) || fs::exists(dir / "metrics.json") ||
+                                                            fs::exists(dir / "summary.csv"))))
+            throw srm::FileError(dir.string(), "",
+                                 "the --out folder exists and is not empty nor an earlier srm output; not replaced");
+    }
+
     /** Move \a tmp to \a dir. An existing \a dir is replaced only when it is empty or an earlier output (it holds
         metrics.json or summary.csv). */
     void commitFolder(const std::filesystem::path &tmp, const std::filesystem::path &dir)
@@ -276,10 +286,15 @@ namespace
     {
         if (o.noOracle)
             return std::nullopt;
-        // The start exactly as the run resolves it.
+        // The start exactly as the run resolves it, with the run's own check.
         const srm::Pose2D start = options.start ? *options.start :
                                                   (world.start() ? *world.start() :
                                                                    ev::defaultStart(world, options.robot.radius));
+        if (!world.discFits(srm::Position(start.x, start.y), options.robot.radius))
+            throw srm::InvalidArgument("--start (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
+                                       "): a robot of radius " + std::to_string(options.robot.radius) +
+                                       " m does not fit there in map '" + world.name() +
+                                       "' (inside or touching a wall, or outside the map)");
         const ev::OracleResult oracle = ev::computeOracleTour(
             world, srm::Position(start.x, start.y), ev::OracleOptions::fromLaser(options.laser, options.robot.radius));
         return oracle.tourLength;
@@ -306,6 +321,7 @@ namespace
         namespace fs = std::filesystem;
         if (o.out.empty())
             throw srm::InvalidArgument("--out is required");
+        checkOutFolder(o.out);
         const ev::World world = loadWorld(o);
         const ev::ExplorationOptions options = explorationOptions(o, o.strategy, o.seed);
         const std::optional<double> oracle = oracleLength(world, options, o);
@@ -348,6 +364,7 @@ namespace
             throw srm::InvalidArgument("--out is required");
         if (o.seeds < 1)
             throw srm::InvalidArgument("--seeds must be >= 1, got 0");
+        checkOutFolder(o.out);
         const ev::World world = loadWorld(o);
         const std::vector<std::string> strategies = splitList(o.strategies);
         for (const auto &s : strategies)

@@ -100,10 +100,12 @@ namespace srm
     {
         /** \brief Cell visits: ray steps (SRM, re-checks included), grid-scan steps (naive), cells taken from a
             search queue (WFD) and neighbour reads of the flood fills and searches, each counted every time (the
-            neighbour reads inside the frontier test itself are not counted). */
+            neighbour reads inside the frontier test itself are not counted); SRM with pruning and TrackGrid or
+            Notified also counts the cells of its frontier-cell map tested again and read by the scope test. */
         std::size_t cellsVisited{0};
         /** \brief SRM: vertices with rays cast by this call: all their rays (unpruned, Never, a vertex seen for the
-            first time, a closed vertex about to be re-opened) or only those a change may affect (a kept view). */
+            first time, a closed vertex about to be re-opened) or only those a change may affect (a kept view). With
+            pruning, TrackGrid or Notified, the vertices closed by the scope test are not counted: no ray is cast. */
         std::size_t verticesChecked{0};
         /** \brief SRM with pruning: vertices closed by this call (open before, seeing no reported cluster now). */
         std::size_t verticesClosed{0};
@@ -116,9 +118,11 @@ namespace srm
         /** \brief SRM with pruning and ReopenPolicy::TrackGrid: cells found to have become Free or Unknown since
             the previous call (those that became Occupied are tracked too, but not counted here). */
         std::size_t changedCells{0};
-        /** \brief Frontier cells found, including those of clusters below the minimum size [cells]. */
+        /** \brief Frontier cells found, including those of clusters below the minimum size [cells]. SRM: the cells
+            of the clusters grown by this call: those its rays reach and, with pruning and TrackGrid or Notified, those
+            the scope test and the re-check triggers grew (which are reported only if a vertex sees them). */
         std::size_t frontierCells{0};
-        /** \brief Clusters found but not reported, being smaller than the minimum size. */
+        /** \brief Clusters found (as for frontierCells) but not reported, being smaller than the minimum size. */
         std::size_t clustersDiscarded{0};
         /** \brief Wall-clock time of the call [s]. */
         double time{0.0};
@@ -225,21 +229,41 @@ namespace srm
         size re-opens the vertices that see it. Closed vertices skip the blocks whose changes only turned cells
         Occupied (such a change can only shorten rays and remove frontier cells, never let a vertex see more): their
         view is then a superset of what they see, and when that superset meets a reported cluster, the vertex is cast
-        again in full before being re-opened. Hence, with TrackGrid, after every call a vertex is open exactly when
+        again in full before being re-opened.
+
+        @par Scope test: skipping the vertices far from any frontier
+        With pruning and TrackGrid or Notified, the detector also keeps a frontier-cell map: one flag per cell, tested
+        again at each call for the cells of the changed boxes grown by one cell (the frontier test reads the four or
+        eight neighbours), and the list of the flagged cells of each block of 16 x 16 cells. Before a vertex is cast
+        (in full: seen for the first time, moved, re-opened, or its view about to be replaced; or in part: a change
+        meets its watch set), the scope test looks for a frontier cell of a reported cluster (classifying it, which
+        grows its cluster; with minClusterSize 1 every flagged cell counts) within scopeRadius of its position (the
+        distance to the cell's square, over the blocks that meet the scope disc). Every cell a ray passes is within
+        scopeRadius of the vertex, so a vertex for which the test fails sees no reported cluster: it is closed
+        without casting (gain 0) and its view is dropped ("skipped"). A skipped vertex is re-checked (the scope
+        test again, then a full cast if it passes) only at a call where a reported cluster with a cell that became a
+        frontier cell since the previous call has a block within scopeRadius of it (with minClusterSize 1: where such
+        a new cell has its block within scopeRadius): a reported cluster without a new cell is made of cells that
+        were frontier cells at the previous call and so lies within a cluster reported then, which the vertex had
+        none of within scope. So skipping is exact, like the rest of the pruning; the clusters the scope test and
+        the triggers grow are reported only when a vertex's rays reach them.
+
+        Hence, with TrackGrid, after every call a vertex is open exactly when
         its rays reach a cell of a reported cluster, and pruning changes neither the clusters nor the gains, only the
         work (up to rounding in the resumed rays at exact cell corners). A vertex closed by anyone else (another
         detector, a loaded road map, or the caller) is re-opened on the first call and on a change within
         scopeRadius + sqrt(2) resolution of it; a vertex whose position changed is cast anew. The first call on a
         grid (or on a grid of another geometry, or after reset()) casts every vertex in full and re-opens every
         closed one. With ReopenPolicy::Never no views are kept: the open vertices are cast in full at every call and
-        a closed vertex is never re-opened (the paper's rule). Use one pruned detector per road map: what it keeps is
-        per vertex id (memory per vertex: 4 bytes per ray, 12 bytes per frontier cell seen per ray, one bit per
-        block).
+        a closed vertex is never re-opened (the paper's rule), and there is no scope test. Use one pruned detector
+        per road map: what it keeps is per vertex id (memory per cast vertex: 4 bytes per ray, 12 bytes per frontier
+        cell seen per ray, one bit per block; a skipped vertex keeps none of it) and per cell (TrackGrid: one byte of
+        the previous states; the frontier-cell map: one byte and four bytes of list position).
 
         @par Information gain
         The information gain of a vertex is the number of distinct frontier cells its rays reach that belong to
         reported clusters (at least minClusterSize cells): the frontier cells visible from the vertex within the
-        scope. It is 0 for a closed vertex (it sees none, or is skipped: closed by someone else, or Never).
+        scope. It is 0 for a closed vertex (it sees none, or is not looked at: closed by someone else, or Never).
 
         @par External documentation
         X. Wang, Z. Zhu, Y. Li, M. Q.-H. Meng, C. W. de Silva: SRM: An Efficient Framework for Autonomous

@@ -20,6 +20,8 @@ namespace srm::python
 
     void initCore(py::module_ &m);
     void initEvaluation(py::module_ &m);
+    void initSemantic(py::module_ &m);
+    void initExplorationModule(py::module_ &m);
 
     /** \brief A segment checker made in C++ (makeGridSegmentChecker() or a recorder's), handed around in Python.
         Whoever creates one keeps what it refers to alive (py::keep_alive). */

@@ -241,7 +241,11 @@ namespace srm::python
             py::class_<RegionInfo>(m, "RegionInfo")
                 .def_readonly("id", &RegionInfo::id)
                 .def_readonly("name", &RegionInfo::name)
-                .def_readonly("type", &RegionInfo::type);
+                .def_readonly("type", &RegionInfo::type)
+                .def("__repr__", [](const RegionInfo &r) {
+                    return "RegionInfo(id=" + std::to_string(r.id) + ", name='" + r.name + "', type=" +
+                           (r.type == PlaceType::Room ? "PlaceType.Room" : "PlaceType.Connection") + ")";
+                });
 
             py::class_<LabelMap>(m, "LabelMap")
                 .def(py::init<>())
@@ -295,6 +299,8 @@ namespace srm::python
                 .def_readwrite("beam_stride", &RoadMapParams::beamStride)
                 .def_readwrite("bridge_radius", &RoadMapParams::bridgeRadius)
                 .def_readwrite("max_bridges", &RoadMapParams::maxBridges)
+                .def_readwrite("neighbour_radius", &RoadMapParams::neighbourRadius)
+                .def_readwrite("max_neighbours", &RoadMapParams::maxNeighbours)
                 .def("validate", &RoadMapParams::validate);
 
             py::class_<RoadMapPath>(m, "RoadMapPath")
@@ -349,6 +355,50 @@ namespace srm::python
                         return out;
                     },
                     "Vertex positions [m] as float64 (n, 2).")
+                .def(
+                    "vertex_labels",
+                    [](const RoadMap &r) {
+                        const std::size_t n = r.vertexCount();
+                        py::array_t<std::uint8_t> out(static_cast<py::ssize_t>(n));
+                        auto *a = out.mutable_data();
+                        for (std::size_t i = 0; i < n; ++i)
+                            a[i] = static_cast<std::uint8_t>(r.vertex(i).label);
+                        return out;
+                    },
+                    "Vertex labels as uint8 (n,): 0 room, 1 connection (PlaceType).")
+                .def(
+                    "vertex_room_ids",
+                    [](const RoadMap &r) {
+                        const std::size_t n = r.vertexCount();
+                        py::array_t<std::int32_t> out(static_cast<py::ssize_t>(n));
+                        auto *a = out.mutable_data();
+                        for (std::size_t i = 0; i < n; ++i)
+                            a[i] = r.vertex(i).roomId;
+                        return out;
+                    },
+                    "Vertex region ids as int32 (n,); 0 = none yet.")
+                .def(
+                    "vertex_open",
+                    [](const RoadMap &r) {
+                        const std::size_t n = r.vertexCount();
+                        py::array_t<bool> out(static_cast<py::ssize_t>(n));
+                        auto *a = out.mutable_data();
+                        for (std::size_t i = 0; i < n; ++i)
+                            a[i] = r.vertex(i).open;
+                        return out;
+                    },
+                    "Open flags (frontier detection) as bool (n,).")
+                .def(
+                    "vertex_gains",
+                    [](const RoadMap &r) {
+                        const std::size_t n = r.vertexCount();
+                        py::array_t<double> out(static_cast<py::ssize_t>(n));
+                        auto *a = out.mutable_data();
+                        for (std::size_t i = 0; i < n; ++i)
+                            a[i] = r.vertex(i).informationGain;
+                        return out;
+                    },
+                    "Information gains as float64 (n,).")
                 .def(
                     "edges",
                     [](const RoadMap &r) {

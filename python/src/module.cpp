@@ -9,4 +9,6 @@ PYBIND11_MODULE(_srm, m)
     m.doc() = "SRM toolkit bindings (internal; use the `srm` package)";
     srm::python::initCore(m);
     srm::python::initEvaluation(m);
+    srm::python::initSemantic(m);
+    srm::python::initExplorationModule(m);
 }

@@ -94,7 +94,8 @@ namespace srm
             virtual void reset()
             {
             }
-            /** \brief The OMPL planner the strategy plans with by default ("srm" or "rrtstar"). */
+            /** \brief The planner the strategy plans with by default (ExplorationOptions::planner): "srm" for srm,
+                "grid" for nearest and maxent, "rrtstar" for combined. */
             virtual std::string defaultPlanner() const
             {
                 return "srm";
@@ -116,6 +117,11 @@ namespace srm
             {
                 return "nearest";
             }
+            /** \brief "grid": shortest paths on the grid, as explore_lite's navfn stack plans them. */
+            std::string defaultPlanner() const override
+            {
+                return "grid";
+            }
         };
 
         /** \brief Max entropy: the candidate with the largest expected information (ties: the nearer one). */
@@ -126,6 +132,11 @@ namespace srm
             std::string name() const override
             {
                 return "maxent";
+            }
+            /** \brief "grid", as the nearest-frontier baseline. */
+            std::string defaultPlanner() const override
+            {
+                return "grid";
             }
         };
 
@@ -189,7 +200,9 @@ namespace srm
             appears or disappears; the target is the current room's nearest candidate.
             Case 2, otherwise (only connections, unlabelled places or room slivers have frontiers): the candidate
             maximising
-            I(P_opt) exp(-lambda l(P_opt)) among the optimizedCandidates best by information exp(-lambda distance).
+            I(P_opt) exp(-lambda l(P_opt)) among the optimizedCandidates best by information exp(-lambda distance)
+            (candidates without an optimized path are skipped; when none has one, the best by information
+            exp(-lambda distance)).
             Paths are planned on the road map with the SRM planner and refined by CEM (the loop's defaults). */
         class SrmStrategy final : public ExplorationStrategy
         {

@@ -777,6 +777,91 @@ TEST(SrmFrontierDetector, NotifiedPolicyReopensOnlyOnNotice)
     EXPECT_EQ(r.stats.changedCells, 0u);  // the grid is not diffed
 }
 
+TEST(SrmFrontierDetector, SkipsVerticesWithoutAReportedFrontierInScopeAndRechecksThem)
+{
+    // A corridor 12 m long; vertex A near the left end, B in the middle, C near the right end, which is Unknown.
+    std::vector<std::string> rows = {std::string(120, '#'), std::string(119, '.') + "?",
+                                     "#....A" + std::string(54, '.') + "B" + std::string(49, '.') + "C" +
+                                         std::string(8, '.') + "?",
+                                     std::string(119, '.') + "?", std::string(120, '#')};
+    rows[1][0] = rows[3][0] = '#';
+    Drawn d = draw(rows);
+    const GridGeometry &g = d.grid.geometry();
+    FrontierOptions o = craftedOptions();
+    o.scopeRadius = 1.0;
+    o.minClusterSize = 3;
+    const Position a = d.marks.at('A'), b = d.marks.at('B'), c = d.marks.at('C');
+    RoadMap roadMap = roadMapAt({a, b, c});
+    SrmFrontierDetector srmDetector(o);
+
+    // After every call, by brute force: a vertex is open exactly when its rays reach a reported cluster, and its
+    // gain counts the cells of reported clusters they reach.
+    auto check = [&](const FrontierResult &r)
+    {
+        const ClusterSets reported = atLeast(bruteClusters(d.grid, o), o.minClusterSize);
+        EXPECT_EQ(clusterSets(r, g), reported);
+        for (std::size_t v = 0; v < roadMap.vertexCount(); ++v)
+        {
+            std::size_t gain = 0;
+            for (const std::size_t i : bruteVisibleFrontier(d.grid, roadMap.vertex(v).position, o))
+                for (const auto &cluster : reported)
+                    gain += std::binary_search(cluster.begin(), cluster.end(), i) ? 1 : 0;
+            EXPECT_EQ(r.vertexGain[v], static_cast<double>(gain)) << "vertex " << v;
+            EXPECT_EQ(roadMap.vertex(v).open, gain > 0) << "vertex " << v;
+        }
+    };
+
+    // A and B have no frontier cell within scopeRadius: closed without a ray cast; only C is cast.
+    FrontierResult r = srmDetector.detect(d.grid, roadMap, c);
+    check(r);
+    EXPECT_EQ(r.stats.verticesChecked, 1u);
+    EXPECT_EQ(r.stats.verticesClosed, 2u);
+    EXPECT_TRUE(roadMap.vertex(2).open);
+
+    // Top-wall cells within A's scope turn Unknown: the frontier cells below them, a cluster below the minimum
+    // size, give A nothing to see: A is not re-checked.
+    setState(d.grid, Index(14, 4), CellState::Unknown);
+    r = srmDetector.detect(d.grid, roadMap, c);
+    check(r);
+    EXPECT_EQ(r.stats.verticesChecked, 0u);
+    setState(d.grid, Index(15, 4), CellState::Unknown);
+    r = srmDetector.detect(d.grid, roadMap, c);
+    check(r);
+    EXPECT_EQ(r.stats.verticesChecked, 0u);
+    EXPECT_FALSE(roadMap.vertex(0).open);
+
+    // The cluster grows outside A's scope (cells (16..22, 3) are more than 1 m from A) to the minimum size: A is
+    // re-checked (a reported cluster with a new cell has a cell within its scope), sees (14, 3) and (15, 3), and
+    // re-opens; B, far from it, is not re-checked.
+    for (int x = 16; x <= 22; ++x)
+        setState(d.grid, Index(x, 4), CellState::Unknown);
+    r = srmDetector.detect(d.grid, roadMap, c);
+    check(r);
+    EXPECT_EQ(r.stats.verticesChecked, 1u);
+    EXPECT_EQ(r.stats.verticesRechecked, 1u);
+    EXPECT_EQ(r.stats.verticesReopened, 1u);
+    EXPECT_TRUE(roadMap.vertex(0).open);
+    EXPECT_EQ(r.vertexGain[0], 2.0);
+    EXPECT_FALSE(roadMap.vertex(1).open);
+
+    // The wall closes again: A has no frontier within scope any more and is closed without casting.
+    for (int x = 14; x <= 22; ++x)
+        setState(d.grid, Index(x, 4), CellState::Occupied);
+    r = srmDetector.detect(d.grid, roadMap, c);
+    check(r);
+    EXPECT_EQ(r.stats.verticesClosed, 1u);
+    EXPECT_FALSE(roadMap.vertex(0).open);
+
+    // Unpruned, every vertex is cast, and the answers agree.
+    RoadMap copy = roadMap;
+    FrontierOptions unpruned = o;
+    unpruned.pruning = false;
+    const FrontierResult u = SrmFrontierDetector(unpruned).detect(d.grid, copy, c);
+    EXPECT_EQ(u.stats.verticesChecked, 3u);
+    EXPECT_EQ(u.vertexGain, r.vertexGain);
+    EXPECT_EQ(clusterSets(u, g), clusterSets(r, g));
+}
+
 // ------------------------------------------------------------------------------------------------ random maps
 
 namespace

@@ -1,0 +1,696 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+// Exploration benchmark (issue 6 section 6; the paper's Fig. 8 / Table II and Table I).
+//
+// Default mode: for every map x seed x strategy one full exploration (evaluation::Exploration, each strategy with its
+// default planner and optimization: srm/srm+CEM, nearest/grid, maxent/grid, combined/rrtstar). Printed per map and
+// strategy: median and spread (interquartile range, q1..q3, over the seeds) of path length, mission time, travel
+// time, compute time, coverage, the ratio of the path length to the oracle tour (Oracle.h, full-knowledge reference),
+// decisions, and how many runs finished. Then per map the ratio SRM / best baseline by median path length (and by
+// median mission time), its average over the maps, a Table II-style block (SRM vs combined: path mean +- sd and mean
+// speed = path / mission time), and the simulation speed (mission time / wall time) of the map3 runs.
+//
+// Table-I mode (--table-i): the strategy is fixed to nearest frontier and the planner varied (srm, rrtstar, grid,
+// rrtconnect by default, --planners), no path optimization: path length, mission time, and the per-query planning
+// time (DecisionRecord::planningTime; with nearest and no optimization one decision = one planning query), median
+// over all the queries of all seeds, with its IQR, plus the final road-map size (the paper's "Nodes").
+//
+// Runs are sequential (measured compute times enter the mission time; parallel runs on a shared machine would
+// inflate them). --csv FILE: one row per run, written to FILE.partial as the runs finish and renamed to FILE at the
+// end. Exit status: 0, 2 for bad options (with a message and the usage), 1 for a failed run, 3 when an executed
+// trajectory collided with the ground truth.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ompl/util/Console.h>
+
+#include "srm/Exceptions.h"
+#include "srm/Image.h"
+#include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/Exploration.h"
+#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/World.h"
+#include "srm/planners/ExplorationStrategy.h"
+
+namespace ev = srm::evaluation;
+
+namespace
+{
+    const char *const usageText =
+        "usage: bench_exploration [--maps map1,map2,map3,map4] [--seeds N] [--seed FIRST]\n"
+        "                         [--strategies srm,nearest,maxent,combined] [--resolution R] [--time-limit S]\n"
+        "                         [--csv FILE] [--quiet]\n"
+        "       bench_exploration --table-i [--planners srm,rrtstar,grid,rrtconnect] [--maps ...] [--seeds N] ...\n"
+        "  --maps        embedded test maps (map1..map4), comma-separated (default all four)\n"
+        "  --seeds       runs per map and strategy (planner), seeds FIRST..FIRST+N-1, 1..1000 (default 5)\n"
+        "  --seed        first seed (default 1)\n"
+        "  --strategies  srm, nearest, maxent, combined (default all four; not with --table-i)\n"
+        "  --planners    with --table-i: srm, grid, rrtstar, rrtconnect, prmstar (default srm,rrtstar,grid,rrtconnect)\n"
+        "  --table-i     the paper's Table I: strategy nearest, planner varied, per-query planning time\n"
+        "  --resolution  rendering resolution of the maps [m/cell], 0.02..0.5 (default 0.05)\n"
+        "  --time-limit  mission time limit of a run [s], 1..1e6 (default 3600)\n"
+        "  --csv         one row per run\n"
+        "  --quiet       no line per run on stderr\n";
+
+    struct Options
+    {
+        std::vector<std::string> maps{"map1", "map2", "map3", "map4"};
+        std::vector<std::string> strategies{"srm", "nearest", "maxent", "combined"};
+        std::vector<std::string> planners{"srm", "rrtstar", "grid", "rrtconnect"};
+        unsigned int seeds{5};
+        unsigned int firstSeed{1};
+        double resolution{0.05};
+        double timeLimit{3600.0};
+        std::string csv;
+        bool tableI{false};
+        bool quiet{false};
+        bool strategiesGiven{false};
+        bool plannersGiven{false};
+    };
+
+    struct BadOption
+    {
+        std::string why;
+    };
+
+    std::vector<std::string> splitList(const std::string &option, const std::string &text)
+    {
+        std::vector<std::string> out;
+        std::stringstream in(text);
+        std::string item;
+        while (std::getline(in, item, ','))
+        {
+            if (item.empty())
+                throw BadOption{option + ": empty name in '" + text + "'"};
+            if (std::find(out.begin(), out.end(), item) != out.end())
+                throw BadOption{option + ": '" + item + "' given twice"};
+            out.push_back(item);
+        }
+        if (out.empty())
+            throw BadOption{option + ": no names in '" + text + "'"};
+        return out;
+    }
+
+    double parseNumber(const std::string &option, const std::string &text, double lo, double hi)
+    {
+        std::size_t used = 0;
+        double x = 0.0;
+        try
+        {
+            x = std::stod(text, &used);
+        }
+        catch (const std::exception &)
+        {
+            used = 0;
+        }
+        if (used == 0 || used != text.size() || !std::isfinite(x))
+            throw BadOption{option + ": '" + text + "' is not a number"};
+        if (x < lo || x > hi)
+        {
+            std::ostringstream s;
+            s << option << ": " << text << " is outside [" << lo << ", " << hi << "]";
+            throw BadOption{s.str()};
+        }
+        return x;
+    }
+
+    unsigned int parseCount(const std::string &option, const std::string &text, unsigned int lo, unsigned int hi)
+    {
+        const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (!digits || text.size() > 9)
+            throw BadOption{option + ": '" + text + "' is not a whole number in [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) + "]"};
+        const unsigned long v = std::stoul(text);
+        if (v < lo || v > hi)
+            throw BadOption{option + ": " + text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                            "]"};
+        return static_cast<unsigned int>(v);
+    }
+
+    Options parseOptions(int argc, char **argv)
+    {
+        Options o;
+        for (int i = 1; i < argc; ++i)
+        {
+            const std::string a = argv[i];
+            if (a == "--help" || a == "-h")
+                throw BadOption{};
+            if (a == "--table-i")
+            {
+                o.tableI = true;
+                continue;
+            }
+            if (a == "--quiet")
+            {
+                o.quiet = true;
+                continue;
+            }
+            static const std::set<std::string> valued{"--maps",       "--seeds",      "--seed", "--strategies",
+                                                      "--planners",   "--resolution", "--csv",  "--time-limit"};
+            if (valued.count(a) == 0)
+                throw BadOption{"unknown option '" + a + "'"};
+            if (i + 1 >= argc)
+                throw BadOption{"missing value for " + a};
+            const std::string v = argv[++i];
+            if (a == "--maps")
+            {
+                o.maps = splitList(a, v);
+                for (const auto &m : o.maps)
+                    if (!ev::isEmbeddedMap(m))
+                    {
+                        std::string known;
+                        for (const auto &n : ev::embeddedMapNames())
+                            known += (known.empty() ? "" : ", ") + n;
+                        throw BadOption{"--maps: '" + m + "' is not an embedded map (" + known + ")"};
+                    }
+            }
+            else if (a == "--seeds")
+                o.seeds = parseCount(a, v, 1, 1000);
+            else if (a == "--seed")
+                o.firstSeed = parseCount(a, v, 0, 100000000);
+            else if (a == "--strategies")
+            {
+                o.strategies = splitList(a, v);
+                o.strategiesGiven = true;
+                for (const auto &s : o.strategies)
+                    try
+                    {
+                        srm::planners::createStrategy(s);
+                    }
+                    catch (const srm::Exception &e)
+                    {
+                        throw BadOption{std::string("--strategies: ") + e.what()};
+                    }
+            }
+            else if (a == "--planners")
+            {
+                o.planners = splitList(a, v);
+                o.plannersGiven = true;
+                static const std::set<std::string> known{"srm", "grid", "rrtstar", "rrtconnect", "prmstar"};
+                for (const auto &p : o.planners)
+                    if (known.count(p) == 0)
+                        throw BadOption{"--planners: unknown planner '" + p +
+                                        "' (known: srm, grid, rrtstar, rrtconnect, prmstar)"};
+            }
+            else if (a == "--resolution")
+                o.resolution = parseNumber(a, v, 0.02, 0.5);
+            else if (a == "--time-limit")
+                o.timeLimit = parseNumber(a, v, 1.0, 1e6);
+            else if (a == "--csv")
+            {
+                if (v.empty())
+                    throw BadOption{"--csv: empty file name"};
+                o.csv = v;
+            }
+        }
+        if (o.tableI && o.strategiesGiven)
+            throw BadOption{"--strategies: --table-i fixes the strategy to nearest frontier (vary --planners instead)"};
+        if (!o.tableI && o.plannersGiven)
+            throw BadOption{"--planners needs --table-i (the default mode runs each strategy with its own planner)"};
+        if (!o.csv.empty())
+        {
+            const std::filesystem::path p(o.csv);
+            const std::filesystem::path parent = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+            if (!std::filesystem::is_directory(parent))
+                throw BadOption{"--csv: folder '" + parent.string() + "' does not exist"};
+            if (std::filesystem::is_directory(p))
+                throw BadOption{"--csv: '" + o.csv + "' is a folder"};
+        }
+        return o;
+    }
+
+    // ---- statistics ------------------------------------------------------------------------------------------
+
+    struct Stats
+    {
+        double median{std::nan("")}, q1{std::nan("")}, q3{std::nan("")}, min{std::nan("")}, max{std::nan("")};
+        double mean{std::nan("")}, sd{std::nan("")};
+        std::size_t n{0};
+    };
+
+    /** Quantile with linear interpolation between order statistics (R type 7) of sorted \a x. */
+    double quantile(const std::vector<double> &x, double q)
+    {
+        if (x.empty())
+            return std::nan("");
+        const double h = q * static_cast<double>(x.size() - 1);
+        const auto lo = static_cast<std::size_t>(std::floor(h));
+        const std::size_t hi = std::min(lo + 1, x.size() - 1);
+        return x[lo] + (h - static_cast<double>(lo)) * (x[hi] - x[lo]);
+    }
+
+    Stats stats(std::vector<double> x)
+    {
+        Stats s;
+        x.erase(std::remove_if(x.begin(), x.end(), [](double v) { return !std::isfinite(v); }), x.end());
+        s.n = x.size();
+        if (x.empty())
+            return s;
+        std::sort(x.begin(), x.end());
+        s.median = quantile(x, 0.5);
+        s.q1 = quantile(x, 0.25);
+        s.q3 = quantile(x, 0.75);
+        s.min = x.front();
+        s.max = x.back();
+        double sum = 0.0;
+        for (double v : x)
+            sum += v;
+        s.mean = sum / static_cast<double>(x.size());
+        double ss = 0.0;
+        for (double v : x)
+            ss += (v - s.mean) * (v - s.mean);
+        s.sd = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : 0.0;
+        return s;
+    }
+
+    /** "median [q1-q3]" with \a digits decimals, scaled by \a scale. */
+    std::string cell(const Stats &s, int digits, double scale = 1.0)
+    {
+        char buf[96];
+        if (s.n == 0)
+            return "-";
+        std::snprintf(buf, sizeof buf, "%.*f [%.*f-%.*f]", digits, s.median * scale, digits, s.q1 * scale, digits,
+                      s.q3 * scale);
+        return buf;
+    }
+
+    // ---- runs ------------------------------------------------------------------------------------------------
+
+    struct Run
+    {
+        std::string map, strategy, planner;
+        bool optimize{false};
+        unsigned int seed{0};
+        ev::ExplorationMetrics metrics;
+        double oracle{std::nan("")};
+        std::size_t collisions{0};
+        std::vector<double> planningTimes;  // per decision [s]
+        std::vector<double> detectionTimes; // per decision [s]
+        double ratio() const
+        {
+            return oracle > 0.0 ? metrics.pathLength / oracle : std::nan("");
+        }
+        double simSpeed() const
+        {
+            return metrics.wallTime > 0.0 ? metrics.missionTime / metrics.wallTime : std::nan("");
+        }
+    };
+
+    std::string csvHeader()
+    {
+        return "mode,map,resolution_m,strategy,planner,optimize,seed,path_length_m,mission_time_s,travel_time_s,"
+               "compute_time_s,mapping_time_s,wall_time_s,sim_speed,coverage,oracle_path_length_m,path_over_oracle,"
+               "decisions,finished,stop_reason,collisions,planning_failures,blacklisted,replans,road_map_vertices,"
+               "planning_time_median_ms,planning_time_max_ms,detection_time_median_ms\n";
+    }
+
+    std::string csvRow(const std::string &mode, double resolution, const Run &r)
+    {
+        const auto &m = r.metrics;
+        const Stats p = stats(r.planningTimes), d = stats(r.detectionTimes);
+        std::ostringstream s;
+        s.precision(10);
+        s << mode << ',' << r.map << ',' << resolution << ',' << r.strategy << ',' << r.planner << ','
+          << (r.optimize ? "true" : "false") << ',' << r.seed << ',' << m.pathLength << ',' << m.missionTime << ','
+          << m.travelTime << ',' << m.computeTime << ',' << m.mappingTime << ',' << m.wallTime << ',' << r.simSpeed()
+          << ',' << m.coverage << ',' << r.oracle << ',' << r.ratio() << ',' << m.decisions << ','
+          << (m.finished ? "true" : "false") << ',' << m.stopReason << ',' << r.collisions << ','
+          << m.planningFailures << ',' << m.blacklisted << ',' << m.replans << ',' << m.roadMapVertices << ','
+          << 1e3 * p.median << ',' << 1e3 * p.max << ',' << 1e3 * d.median << '\n';
+        return s.str();
+    }
+
+    struct MapWorld
+    {
+        std::string name;
+        ev::World world;
+        double oracle{std::nan("")};
+        double reachableArea{std::nan("")};
+    };
+
+    MapWorld makeWorld(const std::string &name, double resolution)
+    {
+        const ev::RenderedMap r = ev::renderEmbeddedMap(name, resolution);
+        MapWorld w{name, ev::World(r.map, r.labels, name, r.start), std::nan(""), std::nan("")};
+        ev::ExplorationOptions e;  // the robot and laser of every run
+        // The start exactly as the run resolves it (as `srm compare` does).
+        const srm::Pose2D start = w.world.start() ? *w.world.start() : ev::defaultStart(w.world, e.robot.radius);
+        const ev::OracleResult oracle = ev::computeOracleTour(w.world, srm::Position(start.x, start.y),
+                                                              ev::OracleOptions::fromLaser(e.laser, e.robot.radius));
+        w.oracle = oracle.tourLength;
+        w.reachableArea = oracle.reachableArea;
+        return w;
+    }
+
+    Run runOne(const MapWorld &w, const std::string &strategy, const std::string &planner, std::optional<bool> optimize,
+               unsigned int seed, const Options &o)
+    {
+        ev::ExplorationOptions e;
+        e.strategy = strategy;
+        e.planner = planner;
+        e.optimize = optimize;
+        e.seed = seed;
+        e.missionTimeLimit = o.timeLimit;
+        ev::Exploration exploration(w.world, e);
+        const ev::ExplorationResult &result = exploration.run();
+        Run r;
+        r.map = w.name;
+        r.metrics = result.metrics;
+        r.strategy = result.metrics.strategy;
+        r.planner = result.metrics.planner;
+        r.optimize = result.metrics.optimize;
+        r.seed = seed;
+        r.oracle = w.oracle;
+        r.collisions = ev::countTrajectoryCollisions(w.world, result.trajectory, e.robot.radius);
+        for (const auto &d : result.decisions)
+        {
+            r.planningTimes.push_back(d.planningTime);
+            r.detectionTimes.push_back(d.detectionTime);
+        }
+        if (!o.quiet)
+        {
+            const auto &m = r.metrics;
+            std::fprintf(stderr,
+                         "[%s %s/%s seed %u] path %6.1f m  mission %6.1f s  coverage %5.1f %%  decisions %3zu  %s  "
+                         "(wall %.1f s)%s\n",
+                         r.map.c_str(), r.strategy.c_str(), r.planner.c_str(), seed, m.pathLength, m.missionTime,
+                         100.0 * m.coverage, m.decisions, m.stopReason.c_str(), m.wallTime,
+                         r.collisions > 0 ? "  COLLISIONS" : "");
+        }
+        return r;
+    }
+
+    template <class F>
+    Stats statsOf(const std::vector<const Run *> &runs, F f)
+    {
+        std::vector<double> x;
+        for (const Run *r : runs)
+            x.push_back(f(*r));
+        return stats(x);
+    }
+
+    std::vector<const Run *> select(const std::vector<Run> &runs, const std::string &map, const std::string &strategy,
+                                    const std::string &planner = {})
+    {
+        std::vector<const Run *> out;
+        for (const auto &r : runs)
+            if (r.map == map && r.strategy == strategy && (planner.empty() || r.planner == planner))
+                out.push_back(&r);
+        return out;
+    }
+
+    std::size_t countFinished(const std::vector<const Run *> &runs)
+    {
+        return static_cast<std::size_t>(
+            std::count_if(runs.begin(), runs.end(), [](const Run *r) { return r->metrics.finished; }));
+    }
+
+    /** Stop reasons other than "explored", e.g. "stuck x2". */
+    std::string otherStops(const std::vector<const Run *> &runs)
+    {
+        std::map<std::string, int> n;
+        for (const Run *r : runs)
+            if (r->metrics.stopReason != "explored")
+                ++n[r->metrics.stopReason];
+        std::string s;
+        for (const auto &[k, v] : n)
+            s += (s.empty() ? "" : ", ") + k + " x" + std::to_string(v);
+        return s;
+    }
+
+    // ---- default mode report ---------------------------------------------------------------------------------
+
+    void reportDefault(const std::vector<Run> &runs, const std::vector<MapWorld> &worlds, const Options &o)
+    {
+        std::printf("\nExploration benchmark: %zu maps x %u seeds (%u..%u) x %zu strategies at %.3f m/cell; "
+                    "median [q1-q3] over the seeds\n",
+                    worlds.size(), o.seeds, o.firstSeed, o.firstSeed + o.seeds - 1, o.strategies.size(), o.resolution);
+        for (const auto &w : worlds)
+        {
+            std::printf("\n%s: oracle tour %.1f m, reachable free area %.1f m2\n", w.name.c_str(), w.oracle,
+                        w.reachableArea);
+            std::printf("%-9s %-10s %-20s %-20s %-20s %-17s %-17s %-17s %-14s %s\n", "strategy", "planner", "path[m]",
+                        "mission[s]", "travel[s]", "compute[s]", "coverage[%]", "path/oracle", "decisions",
+                        "finished");
+            for (const auto &s : o.strategies)
+            {
+                const auto sel = select(runs, w.name, s);
+                if (sel.empty())
+                    continue;
+                const std::string stops = otherStops(sel);
+                std::printf("%-9s %-10s %-20s %-20s %-20s %-17s %-17s %-17s %-14s %zu/%zu%s%s%s\n", s.c_str(),
+                            sel.front()->planner.c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return r.metrics.pathLength; }), 1).c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return r.metrics.missionTime; }), 1).c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return r.metrics.travelTime; }), 1).c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return r.metrics.computeTime; }), 2).c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return r.metrics.coverage; }), 1, 100.0).c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return r.ratio(); }), 2).c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return static_cast<double>(r.metrics.decisions); }), 0)
+                                .c_str(),
+                            countFinished(sel), sel.size(), stops.empty() ? "" : " (", stops.c_str(),
+                            stops.empty() ? "" : ")");
+            }
+        }
+
+        // SRM against the best baseline, per map.
+        const bool haveSrm = std::find(o.strategies.begin(), o.strategies.end(), "srm") != o.strategies.end();
+        if (haveSrm && o.strategies.size() > 1)
+        {
+            std::printf("\nSRM / best baseline (the baseline with the smallest median; aim: path ratio <= 0.85 on "
+                        "average)\n");
+            std::printf("%-6s %-10s %9s %9s %8s   %-10s %9s %9s %8s\n", "map", "best(path)", "srm[m]", "base[m]",
+                        "ratio", "best(time)", "srm[s]", "base[s]", "ratio");
+            double sumPath = 0.0, sumTime = 0.0, logPath = 0.0;
+            int n = 0;
+            for (const auto &w : worlds)
+            {
+                const double srmPath = statsOf(select(runs, w.name, "srm"),
+                                               [](const Run &r) { return r.metrics.pathLength; }).median;
+                const double srmTime = statsOf(select(runs, w.name, "srm"),
+                                               [](const Run &r) { return r.metrics.missionTime; }).median;
+                std::string bestP, bestT;
+                double bp = std::numeric_limits<double>::infinity(), bt = bp;
+                for (const auto &s : o.strategies)
+                {
+                    if (s == "srm")
+                        continue;
+                    const auto sel = select(runs, w.name, s);
+                    const double p = statsOf(sel, [](const Run &r) { return r.metrics.pathLength; }).median;
+                    const double t = statsOf(sel, [](const Run &r) { return r.metrics.missionTime; }).median;
+                    if (p < bp)
+                    {
+                        bp = p;
+                        bestP = s;
+                    }
+                    if (t < bt)
+                    {
+                        bt = t;
+                        bestT = s;
+                    }
+                }
+                std::printf("%-6s %-10s %9.1f %9.1f %8.3f   %-10s %9.1f %9.1f %8.3f\n", w.name.c_str(), bestP.c_str(),
+                            srmPath, bp, srmPath / bp, bestT.c_str(), srmTime, bt, srmTime / bt);
+                sumPath += srmPath / bp;
+                sumTime += srmTime / bt;
+                logPath += std::log(srmPath / bp);
+                ++n;
+            }
+            if (n > 0)
+                std::printf("%-6s %-10s %9s %9s %8.3f   %-10s %9s %9s %8.3f   (arithmetic mean; geometric mean of "
+                            "the path ratios %.3f)\n",
+                            "mean", "", "", "", sumPath / n, "", "", "", sumTime / n, std::exp(logPath / n));
+        }
+
+        // Table II style: SRM against the combined method.
+        const bool haveCombined =
+            std::find(o.strategies.begin(), o.strategies.end(), "combined") != o.strategies.end();
+        if (haveSrm && haveCombined)
+        {
+            std::printf("\nTable II style: SRM vs combined (gamma1 I - gamma2 cost, RRT*), mean +- sd over the seeds; "
+                        "speed = path / mission time\n");
+            std::printf("%-6s %16s %10s   %16s %10s\n", "map", "srm path[m]", "speed[m/s]", "combined path[m]",
+                        "speed[m/s]");
+            for (const auto &w : worlds)
+            {
+                const auto a = select(runs, w.name, "srm"), b = select(runs, w.name, "combined");
+                const Stats pa = statsOf(a, [](const Run &r) { return r.metrics.pathLength; });
+                const Stats pb = statsOf(b, [](const Run &r) { return r.metrics.pathLength; });
+                const Stats va = statsOf(a, [](const Run &r) { return r.metrics.pathLength / r.metrics.missionTime; });
+                const Stats vb = statsOf(b, [](const Run &r) { return r.metrics.pathLength / r.metrics.missionTime; });
+                std::printf("%-6s %9.1f +- %4.1f %10.3f   %9.1f +- %4.1f %10.3f\n", w.name.c_str(), pa.mean, pa.sd,
+                            va.mean, pb.mean, pb.sd, vb.mean);
+            }
+        }
+
+        // Simulation speed on map3.
+        bool map3 = false;
+        for (const auto &w : worlds)
+            map3 = map3 || w.name == "map3";
+        if (map3)
+        {
+            std::printf("\nSimulation speed on map3 (mission time / wall time of the whole run, aim >= 100x), median "
+                        "[min-max] over the seeds\n");
+            std::printf("%-9s %12s %12s %22s\n", "strategy", "mission[s]", "wall[s]", "speed");
+            for (const auto &s : o.strategies)
+            {
+                const auto sel = select(runs, "map3", s);
+                if (sel.empty())
+                    continue;
+                const Stats sp = statsOf(sel, [](const Run &r) { return r.simSpeed(); });
+                char speed[64];
+                std::snprintf(speed, sizeof speed, "%.0fx [%.0f-%.0f]", sp.median, sp.min, sp.max);
+                std::printf("%-9s %12.1f %12.2f %22s\n", s.c_str(),
+                            statsOf(sel, [](const Run &r) { return r.metrics.missionTime; }).median,
+                            statsOf(sel, [](const Run &r) { return r.metrics.wallTime; }).median, speed);
+            }
+        }
+    }
+
+    // ---- Table-I mode report ---------------------------------------------------------------------------------
+
+    void reportTableI(const std::vector<Run> &runs, const std::vector<MapWorld> &worlds, const Options &o)
+    {
+        std::printf("\nTable I: strategy nearest frontier, planner varied, no path optimization; %zu maps x %u seeds "
+                    "(%u..%u) at %.3f m/cell\n",
+                    worlds.size(), o.seeds, o.firstSeed, o.firstSeed + o.seeds - 1, o.resolution);
+        std::printf("path, mission, nodes: median [q1-q3] over the seeds; query: per planning query, median [q1-q3] "
+                    "over all queries of all seeds\n");
+        for (const auto &w : worlds)
+        {
+            std::printf("\n%s: oracle tour %.1f m, reachable free area %.1f m2\n", w.name.c_str(), w.oracle,
+                        w.reachableArea);
+            std::printf("%-10s %-20s %-20s %-22s %8s %8s %-17s %s\n", "planner", "path[m]", "mission[s]", "query[ms]",
+                        "queries", "failed", "nodes(G)", "finished");
+            double srmQuery = std::nan("");
+            std::vector<std::pair<std::string, double>> queries;
+            for (const auto &p : o.planners)
+            {
+                const auto sel = select(runs, w.name, "nearest", p);
+                if (sel.empty())
+                    continue;
+                std::vector<double> q;
+                std::size_t failed = 0;
+                for (const Run *r : sel)
+                {
+                    q.insert(q.end(), r->planningTimes.begin(), r->planningTimes.end());
+                    failed += r->metrics.planningFailures;
+                }
+                const Stats qs = stats(q);
+                char query[96];
+                std::snprintf(query, sizeof query, "%.3f [%.3f-%.3f]", 1e3 * qs.median, 1e3 * qs.q1, 1e3 * qs.q3);
+                const std::string stops = otherStops(sel);
+                std::printf("%-10s %-20s %-20s %-22s %8zu %8zu %-17s %zu/%zu%s%s%s\n", p.c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return r.metrics.pathLength; }), 1).c_str(),
+                            cell(statsOf(sel, [](const Run &r) { return r.metrics.missionTime; }), 1).c_str(), query,
+                            q.size(), failed,
+                            cell(statsOf(sel, [](const Run &r) { return static_cast<double>(r.metrics.roadMapVertices); }),
+                                 0)
+                                .c_str(),
+                            countFinished(sel), sel.size(), stops.empty() ? "" : " (", stops.c_str(),
+                            stops.empty() ? "" : ")");
+                if (p == "srm")
+                    srmQuery = qs.median;
+                queries.emplace_back(p, qs.median);
+            }
+            if (std::isfinite(srmQuery) && srmQuery > 0.0)
+            {
+                std::printf("query time / srm:");
+                for (const auto &[p, t] : queries)
+                    if (p != "srm")
+                        std::printf("  %s %.3gx", p.c_str(), t / srmQuery);
+                std::printf("\n");
+            }
+        }
+    }
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    Options o;
+    try
+    {
+        o = parseOptions(argc, argv);
+    }
+    catch (const BadOption &e)
+    {
+        if (e.why.empty())  // --help
+        {
+            std::printf("%s", usageText);
+            return 0;
+        }
+        std::fprintf(stderr, "bench_exploration: %s\n%s", e.why.c_str(), usageText);
+        return 2;
+    }
+
+    try
+    {
+        ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+        const std::string mode = o.tableI ? "table-i" : "default";
+        const std::string partial = o.csv.empty() ? std::string() : o.csv + ".partial";
+        std::string csv = csvHeader();
+        std::vector<MapWorld> worlds;
+        std::vector<Run> runs;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (const auto &name : o.maps)
+        {
+            worlds.push_back(makeWorld(name, o.resolution));
+            const MapWorld &w = worlds.back();
+            // One configuration: (strategy, planner, optimize); default mode: each strategy's own planner.
+            std::vector<std::tuple<std::string, std::string, std::optional<bool>>> configs;
+            if (o.tableI)
+                for (const auto &p : o.planners)
+                    configs.emplace_back("nearest", p, false);
+            else
+                for (const auto &s : o.strategies)
+                    configs.emplace_back(s, "", std::nullopt);
+            for (unsigned int k = 0; k < o.seeds; ++k)
+                for (const auto &[s, p, opt] : configs)
+                {
+                    runs.push_back(runOne(w, s, p, opt, o.firstSeed + k, o));
+                    csv += csvRow(mode, o.resolution, runs.back());
+                    if (!partial.empty())
+                        srm::writeFileAtomically(partial, csv);
+                }
+        }
+        if (!o.csv.empty())
+            std::filesystem::rename(partial, o.csv);
+        if (o.tableI)
+            reportTableI(runs, worlds, o);
+        else
+            reportDefault(runs, worlds, o);
+
+        std::size_t collided = 0;
+        for (const auto &r : runs)
+            collided += r.collisions > 0 ? 1 : 0;
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("\n%zu runs in %.0f s wall%s%s\n", runs.size(), wall, o.csv.empty() ? "" : "; CSV: ",
+                    o.csv.c_str());
+        if (collided > 0)
+        {
+            std::printf("WARNING: %zu runs executed trajectories that collide with the ground truth (see the CSV's "
+                        "collisions column)\n",
+                        collided);
+            return 3;
+        }
+        return 0;
+    }
+    catch (const std::exception &e)
+    {
+        std::fprintf(stderr, "bench_exploration: %s\n", e.what());
+        return 1;
+    }
+}

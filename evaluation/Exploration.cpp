@@ -112,6 +112,14 @@ namespace srm
 
             constexpr std::uint8_t kUnknown = 0, kFree = 1, kOccupied = 2;
 
+            /** In the candidates' distances on G, road-map edges not yet known to be free (settleKnownEdges() marks
+                the known ones Valid) are not used; only when that leaves no candidate at all do they count, at this
+                many times their length (a robot cut off from the known part of G must not conclude "explored"). */
+            constexpr double kUncheckedFactor = 2.0;
+
+            /** A goal this near to the robot [m] is where it stands: it has scanned there already. */
+            constexpr double kAtRobot = 0.1;
+
             std::uint8_t code(CellState s)
             {
                 return s == CellState::Free ? kFree : (s == CellState::Occupied ? kOccupied : kUnknown);
@@ -298,6 +306,8 @@ namespace srm
             std::vector<std::size_t> gridParent;
 
             ExplorationResult result;
+            /** Factor of the Unchecked edges in the distances on G (infinity: Valid edges only). */
+            double uncheckedFactor{std::numeric_limits<double>::infinity()};
 
             Impl(const World &w, const ExplorationOptions &o)
               : world(&w)
@@ -561,9 +571,24 @@ namespace srm
                         continue;
                     ++sources;
                     const double offset = (q - position()).norm();
-                    const std::vector<double> d = roadMap.distancesFrom(v, nullptr, true);
+                    const std::vector<double> d = roadMap.distancesFrom(v, nullptr, uncheckedFactor);
                     for (std::size_t k = 0; k < d.size(); ++k)
                         vertexDistance[k] = std::min(vertexDistance[k], d[k] + offset);
+                }
+                if (sources == 0)
+                {
+                    // No vertex is reachable by a valid motion from here (the robot is boxed in by walls seen
+                    // since, or G has no vertex near): measure from the nearest vertices anyway, with straight-line
+                    // offsets, so that the frontiers stay candidates and the planner (escape motion, lazy checks)
+                    // decides. Finishing as "explored" here would be false.
+                    for (const std::size_t v : roadMap.nearestK(position(), 3))
+                    {
+                        const double offset = (roadMap.vertex(v).position - position()).norm();
+                        const std::vector<double> d = roadMap.distancesFrom(v, nullptr, uncheckedFactor);
+                        for (std::size_t k = 0; k < d.size(); ++k)
+                            vertexDistance[k] = std::min(vertexDistance[k], d[k] + offset);
+                        ++sources;
+                    }
                 }
                 if (sources == 0)
                     vertexDistance.clear();
@@ -596,6 +621,7 @@ namespace srm
                     if (2 * blocked >= cluster.cells.size())
                         continue;
                     planners::TargetCandidate c;
+                    bool atRobot = false;
                     c.cluster = i;
                     c.frontierCells = cluster.size();
                     double best = std::numeric_limits<double>::infinity();
@@ -636,8 +662,10 @@ namespace srm
                             top = std::max(top, info);
                         }
                         for (const auto &[info, v] : gains)
-                            if (info >= std::max(minGain, 0.5 * top) &&
-                                (vertexDistance[v] < best || (vertexDistance[v] == best && c.vertex && v < *c.vertex)))
+                            if (info >= std::max(minGain, 0.5 * top) && vertexDistance[v] < kAtRobot)
+                                atRobot = true;  // where the robot stands and has scanned: no goal
+                            else if (info >= std::max(minGain, 0.5 * top) &&
+                                     (vertexDistance[v] < best || (vertexDistance[v] == best && c.vertex && v < *c.vertex)))
                             {
                                 best = vertexDistance[v];
                                 c.vertex = v;
@@ -661,6 +689,11 @@ namespace srm
                         for (std::size_t j = 0; j < cells.size(); j += stride)
                         {
                             const Position p = g.cellCenter(cluster.cells[cells[j].second]);
+                            if (cells[j].first < kAtRobot)
+                            {
+                                atRobot = true;
+                                continue;
+                            }
                             const double info = grid.informationGain(p, rays);
                             if (info >= minGain)
                             {
@@ -672,12 +705,11 @@ namespace srm
                         }
                     }
                     if (!std::isfinite(best))
-                        continue;
-                    if (best < 0.1)
                     {
-                        // The robot stands at the goal and has scanned there: the cluster cannot be cleared from
-                        // here, and a goal it is already at is none.
-                        blockCells(cluster.cells);
+                        // Only the place where the robot stands (and has scanned) would do: the cluster cannot be
+                        // cleared from here.
+                        if (atRobot)
+                            blockCells(cluster.cells);
                         continue;
                     }
                     c.distance = best;
@@ -691,8 +723,8 @@ namespace srm
                 Occupied (for the planning radius) -> Invalid; free and through known cells only -> Valid. The others
                 cross Unknown cells and stay Unchecked. Lazy validation would find the blocked ones one failed query at
                 a time (Alg. 1, bridging and neighbour edges make many edges through space unknown when they were
-                added), and the candidates' distances on G use the Valid edges only, so that a goal seems near only
-                when a known way leads there. */
+                added), and the candidates' distances on G use the Valid edges (kUncheckedFactor), so that a goal
+                seems near only when a known way leads there. */
             void settleKnownEdges()
             {
                 const auto si = planSetup->getSpaceInformation();
@@ -953,7 +985,13 @@ namespace srm
                 std::vector<double> vertexDistance;
                 planners::DecisionContext context;
                 context.robot = position();
+                uncheckedFactor = std::numeric_limits<double>::infinity();
                 context.candidates = candidates(vertexDistance);
+                if (context.candidates.empty() && plannerName == "srm")
+                {
+                    uncheckedFactor = kUncheckedFactor;
+                    context.candidates = candidates(vertexDistance);
+                }
                 rec.candidates = context.candidates.size();
                 if (context.candidates.empty())
                 {
@@ -970,7 +1008,7 @@ namespace srm
                             return (a.position - b.position).norm();
                         auto it = fromVertex.find(*a.vertex);
                         if (it == fromVertex.end())
-                            it = fromVertex.emplace(*a.vertex, roadMap.distancesFrom(*a.vertex, nullptr, true)).first;
+                            it = fromVertex.emplace(*a.vertex, roadMap.distancesFrom(*a.vertex, nullptr, uncheckedFactor)).first;
                         const double d = it->second[*b.vertex];
                         return std::isfinite(d) ? d : 1e6;
                     };
@@ -1011,7 +1049,9 @@ namespace srm
                 {
                     // A road-map query that fails has deleted the blocked edges it met: the next decision sees G as
                     // it is now, and the goal may be reachable another way. Blacklist after maxAttempts failures.
-                    if (goal.attempts >= options.maxAttempts || plannerName != "srm")
+                    // Sampling planners can fail within their budget where a path exists: also after maxAttempts.
+                    // The grid planner is exact: its failure means unreachable.
+                    if (goal.attempts >= options.maxAttempts || plannerName == "grid")
                     {
                         goal.blacklisted = true;
                         ++result.metrics.blacklisted;

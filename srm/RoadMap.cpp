@@ -23,6 +23,7 @@
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/graph/filtered_graph.hpp>
+#include <boost/property_map/function_property_map.hpp>
 
 #include "srm/DistanceField.h"
 #include "srm/Exceptions.h"
@@ -924,18 +925,28 @@ namespace srm
     }
 
     std::vector<double> RoadMap::distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors,
-                                               bool validOnly) const
+                                               double uncheckedFactor) const
     {
         const Impl &m = impl();
         m.checkVertex(source);
+        if (!(uncheckedFactor >= 1.0))
+            throw InvalidArgument("RoadMap::distancesFrom: uncheckedFactor must be >= 1 (or infinity), got " +
+                                  numberString(uncheckedFactor));
         const std::size_t n = m.size();
         std::vector<std::size_t> predecessor(n);
         std::vector<double> distance(n, std::numeric_limits<double>::infinity());
+        const bool validOnly = std::isinf(uncheckedFactor);
         const boost::filtered_graph<Graph, UsableEdge> usable(m.graph, UsableEdge{&m.graph, validOnly});
+        const Graph &graph = m.graph;
+        const auto weight = boost::make_function_property_map<EdgeDescriptor, double>(
+            [&graph, uncheckedFactor](const EdgeDescriptor &e)
+            {
+                const RoadMapEdge &a = graph[e];
+                return a.validity == EdgeValidity::Unchecked && std::isfinite(uncheckedFactor) ? a.cost * uncheckedFactor :
+                                                                                                  a.cost;
+            });
         boost::dijkstra_shortest_paths(usable, source,
-                                       boost::predecessor_map(predecessor.data())
-                                           .distance_map(distance.data())
-                                           .weight_map(boost::get(&RoadMapEdge::cost, m.graph)));
+                                       boost::predecessor_map(predecessor.data()).distance_map(distance.data()).weight_map(weight));
         // boost::dijkstra_shortest_paths leaves unreached vertices at numeric_limits<double>::max(), not infinity.
         for (std::size_t v = 0; v < n; ++v)
             if (v != source && predecessor[v] == v)

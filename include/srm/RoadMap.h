@@ -273,10 +273,11 @@ namespace srm
         std::optional<RoadMapPath> dijkstra(std::size_t start, std::size_t goal) const;
         /** \brief Single-source Dijkstra on the edge costs, skipping Invalid edges: the cost from \a source to every
             vertex (infinity when unreachable), and optionally each vertex's predecessor (itself when unreached or
-            the source). With \a validOnly, only Valid edges are used (not the Unchecked ones either).
-            \throw InvalidArgument when \a source is not a vertex. */
+            the source). Unchecked edges count \a uncheckedFactor times their cost (>= 1; infinity: only Valid
+            edges are used), so that ways not yet known to be free can be made to look longer.
+            \throw InvalidArgument when \a source is not a vertex or \a uncheckedFactor is below 1. */
         std::vector<double> distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors = nullptr,
-                                          bool validOnly = false) const;
+                                          double uncheckedFactor = 1.0) const;
 
         /** \brief Beyond the paper: when lazy validation in findPath() deletes an edge whose two ends are then no longer
             connected (G is a tree under Alg. 1, so every deletion splits it), join the two parts again by the

@@ -244,6 +244,25 @@ namespace srm
             return Pose2D{p.x(), p.y(), 0.0};
         }
 
+        Pose2D explorationStart(const World &world, const ExplorationOptions &options)
+        {
+            if (options.start)
+                return *options.start;
+            if (world.start())
+                return *world.start();
+            const double res = world.geometry().resolution;
+            const double growth = options.robot.radius + 0.5 * std::sqrt(2.0) * res + options.planningMargin +
+                                  options.growthMargin + res;
+            try
+            {
+                return defaultStart(world, growth);
+            }
+            catch (const InvalidArgument &)
+            {
+                return defaultStart(world, options.robot.radius);
+            }
+        }
+
         struct Exploration::Impl
         {
             struct Goal
@@ -340,8 +359,7 @@ namespace srm
                 srmPlanner = std::make_shared<planners::SRM>(planSetup->getSpaceInformation());
                 srmPlanner->setQueryConnections(5);
 
-                const Pose2D start = options.start ? *options.start :
-                                                     (w.start() ? *w.start() : defaultStart(w, options.robot.radius));
+                const Pose2D start = options.start ? *options.start : (w.start() ? *w.start() : explorationStart(w, options));
                 const Position sp(start.x, start.y);
                 if (!w.geometry().worldToCell(sp))
                     throw InvalidArgument("start (" + num(start.x) + ", " + num(start.y) + ") is outside the map '" +

@@ -287,9 +287,7 @@ namespace
         if (o.noOracle)
             return std::nullopt;
         // The start exactly as the run resolves it, with the run's own check.
-        const srm::Pose2D start = options.start ? *options.start :
-                                                  (world.start() ? *world.start() :
-                                                                   ev::defaultStart(world, options.robot.radius));
+        const srm::Pose2D start = ev::explorationStart(world, options);
         if (!world.discFits(srm::Position(start.x, start.y), options.robot.radius))
             throw srm::InvalidArgument("--start (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
                                        "): a robot of radius " + std::to_string(options.robot.radius) +
@@ -449,7 +447,7 @@ namespace
         cmd->add_option("--out", o.out, "Output folder (created; replaced when it holds an earlier output)")->required();
         cmd->add_option("--start", o.start,
                         "Start pose X,Y[,YAW] [m, rad]; default the map's start, or the free cell nearest the centre of "
-                        "the largest region where the robot fits");
+                        "the largest region where the robot fits with its clearance margins");
         cmd->add_option("--time-limit", o.timeLimit, "Mission time limit [s]")
             ->check(CLI::Range(1.0, 1e6))
             ->capture_default_str();

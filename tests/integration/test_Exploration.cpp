@@ -407,10 +407,14 @@ TEST(Exploration, DefaultStartOnAWorldWithoutStart)
             ev::reachableFreeArea(declared, srm::Position(declared.start()->x, declared.start()->y), radius);
         EXPECT_GE(fromDefault, 0.99 * fromDeclared) << map;
 
-        // The loop starts there when no start is given.
-        ev::Exploration e(world, optionsFor("nearest", 1));
-        EXPECT_DOUBLE_EQ(e.pose().x, p.x) << map;
-        EXPECT_DOUBLE_EQ(e.pose().y, p.y) << map;
+        // With no start given, the loop starts at explorationStart(): defaultStart() for the radius the road map
+        // grows with, which leaves room for the clearance margins.
+        const auto options = optionsFor("nearest", 1);
+        const srm::Pose2D q = ev::explorationStart(world, options);
+        EXPECT_TRUE(world.discFits(srm::Position(q.x, q.y), radius + 0.1)) << map;
+        ev::Exploration e(world, options);
+        EXPECT_DOUBLE_EQ(e.pose().x, q.x) << map;
+        EXPECT_DOUBLE_EQ(e.pose().y, q.y) << map;
     }
 }
 

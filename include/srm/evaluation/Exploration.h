@@ -203,6 +203,11 @@ namespace srm
             \throw InvalidArgument when the robot fits nowhere. */
         Pose2D defaultStart(const World &world, double robotRadius);
 
+        /** \brief The start of a run: ExplorationOptions::start, else the world's start, else defaultStart() for the
+            radius the road map grows with (robot radius plus the clearance margins and one cell, so that planning and
+            growth work from the first scan), or for the robot's own radius when nothing that wide fits. */
+        Pose2D explorationStart(const World &world, const ExplorationOptions &options);
+
         /** \brief An exploration of a simulated world (paper Sec. IV and V).
             @par Short description
             Each decision: detect the frontier clusters (FrontierDetector on M_o and G), turn every cluster of at least

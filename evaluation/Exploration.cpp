@@ -112,6 +112,17 @@ namespace srm
 
             constexpr std::uint8_t kUnknown = 0, kFree = 1, kOccupied = 2;
 
+            /** The disc of \a radius fits the ground truth at points every \a step metres from \a a to \a b (both
+                included). */
+            bool segmentFitsTruth(const World &world, const Position &a, const Position &b, double radius, double step)
+            {
+                const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+                for (int k = 0; k <= n; ++k)
+                    if (!world.discFits(a + (b - a) * (static_cast<double>(k) / n), radius))
+                        return false;
+                return true;
+            }
+
             /** In the candidates' distances on G, road-map edges not yet known to be free (settleKnownEdges() marks
                 the known ones Valid) are not used; only when that leaves no candidate at all do they count, at this
                 many times their length (a robot cut off from the known part of G must not conclude "explored"). */
@@ -297,7 +308,6 @@ namespace srm
             std::size_t reachableCount{0};
             std::size_t reachableSeen{0};
             std::vector<std::uint8_t> states;
-            std::size_t knownCells{0};
             std::set<int> rooms;
             bool newRoom{false};
 
@@ -338,7 +348,7 @@ namespace srm
               , field(w.geometry(), 1.0)
               , semantic(makeLabeller(w, o))
             {
-                plannerName = options.planner.empty() ? defaultPlanner(*strategy) : options.planner;
+                plannerName = options.planner.empty() ? strategy->defaultPlanner() : options.planner;
                 optimize = options.optimize.value_or(strategy->defaultOptimize());
                 const double res = w.geometry().resolution;
                 // The grid checkers measure clearance between cell centres; half a cell diagonal more makes the
@@ -404,11 +414,6 @@ namespace srm
                 return planners::createStrategy(o.strategy);
             }
 
-            static std::string defaultPlanner(const planners::ExplorationStrategy &s)
-            {
-                return s.defaultPlanner();
-            }
-
             static std::unique_ptr<SemanticLabeller> makeLabeller(const World &w, const ExplorationOptions &o)
             {
                 const std::string kind = o.labeller.empty() ? (w.labels() ? "ground-truth" : "geometric") : o.labeller;
@@ -421,6 +426,12 @@ namespace srm
                                                                  static_cast<std::uint_fast32_t>(o.seed + 17u));
                 }
                 return std::make_unique<GeometricLabeller>();
+            }
+
+            /** Cells known (Free or Occupied) in M_o. */
+            std::size_t knownCells() const
+            {
+                return grid.geometry().cellCount() - grid.count(CellState::Unknown);
             }
 
             Position position() const
@@ -454,10 +465,6 @@ namespace srm
                     const std::uint8_t before = states[c];
                     if (before == now)
                         continue;
-                    if (before == kUnknown)
-                        ++knownCells;
-                    if (now == kUnknown)
-                        --knownCells;
                     if (reachable[c])
                     {
                         if (before == kUnknown)
@@ -487,7 +494,7 @@ namespace srm
                 sample.travelTime = travelTime;
                 sample.pathLength = pathLength;
                 sample.entropy = grid.entropy();
-                sample.exploredArea = static_cast<double>(knownCells) * grid.geometry().cellArea();
+                sample.exploredArea = static_cast<double>(knownCells()) * grid.geometry().cellArea();
                 sample.coverage = coverage();
                 result.timeSeries.push_back(sample);
                 result.trajectory.push_back({travelTime, pose});
@@ -1162,12 +1169,7 @@ namespace srm
 
             bool motionFitsTruth(const Position &a, const Position &b) const
             {
-                const double l = (b - a).norm();
-                const int n = std::max(1, static_cast<int>(std::ceil(l / 0.02)));
-                for (int i = 0; i <= n; ++i)
-                    if (!world->discFits(a + (b - a) * (static_cast<double>(i) / n), options.robot.radius))
-                        return false;
-                return true;
+                return segmentFitsTruth(*world, a, b, options.robot.radius, 0.02);
             }
 
             bool remainingPathBlocked() const
@@ -1273,7 +1275,7 @@ namespace srm
                 m.wallTime = seconds(started);
                 m.coverage = coverage();
                 m.finalEntropy = grid.entropy();
-                m.exploredArea = static_cast<double>(knownCells) * grid.geometry().cellArea();
+                m.exploredArea = static_cast<double>(knownCells()) * grid.geometry().cellArea();
                 m.decisions = result.decisions.size();
                 m.roadMapVertices = roadMap.vertexCount();
             }
@@ -1292,14 +1294,14 @@ namespace srm
                     finish(false, "decision_limit");
                     return false;
                 }
-                const std::size_t knownBefore = knownCells;
+                const std::size_t knownBefore = knownCells();
                 const bool planned = decide();
                 if (ended)
                     return false;
                 const Position goal = result.decisions.back().goal;
                 if (planned)
                     execute();
-                const bool progress = knownCells >= knownBefore + options.frontier.minClusterSize;
+                const bool progress = knownCells() >= knownBefore + options.frontier.minClusterSize;
                 if (progress)
                     noProgress = 0;
                 else if (planned)
@@ -1600,14 +1602,8 @@ namespace srm
             {
                 const Position b(trajectory[i].pose.x, trajectory[i].pose.y);
                 const Position a = i == 0 ? b : Position(trajectory[i - 1].pose.x, trajectory[i - 1].pose.y);
-                const double l = (b - a).norm();
-                const int n = std::max(1, static_cast<int>(std::ceil(l / step)));
-                for (int k = 0; k <= n; ++k)
-                    if (!world.discFits(a + (b - a) * (static_cast<double>(k) / n), radius))
-                    {
-                        ++collisions;
-                        break;
-                    }
+                if (!segmentFitsTruth(world, a, b, radius, step))
+                    ++collisions;
             }
             return collisions;
         }

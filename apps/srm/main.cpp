@@ -198,12 +198,19 @@ namespace
         }
     }
 
+    /** True when \a dir may be replaced by an output: missing, an empty folder, or an earlier output (it holds
+        metrics.json or summary.csv). */
+    bool replaceable(const std::filesystem::path &dir)
+    {
+        namespace fs = std::filesystem;
+        return !fs::exists(dir) || (fs::is_directory(dir) && (fs::is_empty(dir) || fs::exists(dir / "metrics.json") ||
+                                                              fs::exists(dir / "summary.csv")));
+    }
+
     /** Refuse an --out that exists and is neither an empty folder nor an earlier output, before any work. */
     void checkOutFolder(const std::filesystem::path &dir)
     {
-        namespace fs = std::filesystem;
-        if (fs::exists(dir) && !(fs::is_directory(dir) && (fs::is_empty(dir) || fs::exists(dir / "metrics.json") ||
-                                                            fs::exists(dir / "summary.csv"))))
+        if (!replaceable(dir))
             throw srm::FileError(dir.string(), "",
                                  "the --out folder exists and is not empty nor an earlier srm output; not replaced");
     }
@@ -213,18 +220,13 @@ namespace
     void commitFolder(const std::filesystem::path &tmp, const std::filesystem::path &dir)
     {
         namespace fs = std::filesystem;
-        if (fs::exists(dir))
+        if (!replaceable(dir))
         {
-            const bool ours = fs::is_directory(dir) && (fs::is_empty(dir) || fs::exists(dir / "metrics.json") ||
-                                                        fs::exists(dir / "summary.csv"));
-            if (!ours)
-            {
-                fs::remove_all(tmp);
-                throw srm::FileError(dir.string(), "",
-                                     "the --out folder exists and is not empty nor an earlier srm output; not replaced");
-            }
-            fs::remove_all(dir);
+            fs::remove_all(tmp);
+            checkOutFolder(dir);  // throws, naming the folder
         }
+        if (fs::exists(dir))
+            fs::remove_all(dir);
         fs::rename(tmp, dir);
     }
 

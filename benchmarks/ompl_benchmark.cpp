@@ -493,6 +493,7 @@ namespace
         {
             auto p = std::make_shared<MeasuredPlanner<srm::planners::SRM>>(si);
             p->setName("SRM");
+            p->setReconnectRadius(2.0);  // as the exploration uses it
             p->setRoadMap(rm);
             return p;
         }

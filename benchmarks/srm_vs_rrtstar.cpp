@@ -172,6 +172,7 @@ int main(int argc, char **argv)
         const auto si = ss->getSpaceInformation();
         const auto space = ss->getStateSpace();
         auto srmPlanner = std::make_shared<srm::planners::SRM>(si);
+        srmPlanner->setReconnectRadius(2.0);  // as the exploration uses it
         srmPlanner->setRoadMap(recorder.roadMap());
         auto rrt = std::make_shared<og::RRTstar>(si);
         og::PathSimplifier simplifier(si);

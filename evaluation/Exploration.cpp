@@ -368,6 +368,7 @@ namespace srm
                     { return std::make_shared<SeededRealVectorSampler>(space, ++samplerSeed); });
                 srmPlanner = std::make_shared<planners::SRM>(planSetup->getSpaceInformation());
                 srmPlanner->setQueryConnections(5);
+                srmPlanner->setReconnectRadius(2.0);  // rejoin G where a lazy deletion splits it
 
                 const Pose2D start = options.start ? *options.start : (w.start() ? *w.start() : explorationStart(w, options));
                 const Position sp(start.x, start.y);

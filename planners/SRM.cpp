@@ -6,14 +6,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <deque>
 #include <limits>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/geometries/point.hpp>
+#include <boost/geometry/index/rtree.hpp>
 
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
-#include <ompl/util/Exception.h>
+#include <ompl/util/RandomNumbers.h>
 
 namespace srm
 {
@@ -25,27 +34,925 @@ namespace srm
             static const unsigned int RAYS_PER_SCAN = 36;
             /** \brief Fraction of the space's maximum extent used as ray length when no range is set. */
             static const double RANGE_FRACTION = 0.1;
-            /** \brief Virtual scans between two searches for a solution. */
-            static const unsigned int SCANS_PER_SEARCH = 4;
-            /** \brief Default bridging and reconnection radius [m]. */
-            static const double BRIDGE_RADIUS = 2.0;
+            /** \brief Fraction of the range used as Alg. 1's minimum vertex distance when none is set. */
+            static const double MIN_DISTANCE_FRACTION = 0.2;
+            /** \brief Nearest vertices tried per candidate. */
+            static const unsigned int MAX_CONNECTION_ATTEMPTS = 10;
+            /** \brief Nearest vertices a start or goal state connects to. */
+            static const unsigned int QUERY_CONNECTIONS = 5;
+            /** \brief Bridges (motions to other components) tried per new vertex. */
+            static const unsigned int MAX_BRIDGES = 2;
+            /** \brief Checks of the reconnection after one lazy deletion. */
+            static const std::size_t RECONNECT_ATTEMPTS = 20;
+            /** \brief Expansions between two polls of the termination condition in a search. */
+            static const unsigned int POLL_EXPANSIONS = 256;
+            /** \brief Above this many goal vertices, the heuristic is the objective's costToGo() to the goal. */
+            static const std::size_t MAX_HEURISTIC_GOALS = 8;
         }  // namespace magic
     }  // namespace planners
 }  // namespace srm
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
 
-srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si) : ob::Planner(si, "SRM")
+namespace
+{
+    using Point = bg::model::point<double, 2, bg::cs::cartesian>;
+    using Entry = std::pair<Point, std::uint32_t>;
+    using RTree = bgi::rtree<Entry, bgi::quadratic<16>>;
+    constexpr std::uint32_t NONE = std::numeric_limits<std::uint32_t>::max();
+}  // namespace
+
+/** The planner's road map and its query and growth state. Vertices [0, baseVertices) and edges [0, baseEdges) are the
+    given road map; everything after them was added since the last clear(), and every change to the given part is
+    logged, so that clear() undoes exactly what the queries did. */
+struct srm::planners::SRM::Impl
+{
+    struct Vertex
+    {
+        ob::State *state{nullptr};
+        Position position{0.0, 0.0};
+    };
+    struct Edge
+    {
+        std::uint32_t u{0}, v{0};
+        ob::Cost cost{0.0};
+        bool costKnown{false};
+        EdgeValidity validity{EdgeValidity::Unchecked};
+    };
+    struct HeapItem
+    {
+        ob::Cost f, g;
+        std::uint32_t v;
+    };
+
+    SRM &planner;
+    ob::SpaceInformationPtr si;
+
+    // Parameters (one default each, in magic).
+    double range{0.0};
+    unsigned int raysPerScan{magic::RAYS_PER_SCAN};
+    double minVertexDistance{0.0};
+    unsigned int maxConnectionAttempts{magic::MAX_CONNECTION_ATTEMPTS};
+    unsigned int queryConnections{magic::QUERY_CONNECTIONS};
+    double bridgeRadius{0.0};
+    double reconnectRadius{0.0};
+    bool growGiven{false};
+    bool useHeuristic{true};
+
+    // Set up by setup().
+    bool supported{false};
+    bool se2{false};
+    double effectiveRange{0.0};
+    double effectiveMinDistance{0.0};
+    double effectiveBridge{0.0};
+
+    // The road map.
+    std::vector<Vertex> vertices;
+    std::vector<Edge> edges;
+    std::vector<std::vector<std::uint32_t>> adjacency;  // edge ids; size >= vertices.size()
+    std::size_t liveEdges{0};
+    RTree baseTree, addedTree;
+
+    // The given road map and the undo log.
+    std::unique_ptr<RoadMap> given;
+    bool baseDirty{false};
+    std::size_t baseVertices{0}, baseEdges{0};
+    std::vector<std::uint32_t> baseDegree;
+    std::vector<std::pair<std::uint32_t, EdgeValidity>> edgeLog;
+    std::vector<std::uint32_t> edgeLogEpoch;
+    std::vector<std::uint32_t> touchedVertices;
+    std::vector<std::uint32_t> vertexTouchEpoch;
+    std::uint32_t epoch{1};
+    std::vector<ob::State *> statePool;
+
+    // Costs: cached per edge for one objective.
+    ob::OptimizationObjectivePtr defaultObjective;
+    ob::OptimizationObjectivePtr objective;
+    const ob::OptimizationObjective *costObjective{nullptr};
+
+    // The query.
+    std::vector<std::uint32_t> starts, goals;
+    std::vector<std::uint8_t> isGoal;
+    const ob::Goal *queryGoal{nullptr};
+
+    // Growth: components (union-find over live edges), the scan queues of the start and goal trees.
+    std::vector<std::uint32_t> ufParent;
+    bool ufValid{false};
+    std::deque<std::uint32_t> scanQueue[2];
+    std::vector<std::uint8_t> side;  // 0 start tree, 1 goal tree, 2 neither
+    std::size_t sideCount[2]{0, 0};
+    std::vector<std::uint32_t> sideVertices[2];
+    ompl::RNG rng;
+
+    // Search scratch, stamped so that no search clears O(|V|) memory.
+    std::vector<ob::Cost> g, h;
+    std::vector<std::uint32_t> parent, seen, hSeen, closed;
+    std::uint32_t stamp{0};
+    std::vector<HeapItem> heap;
+
+    // Scratch states.
+    ob::State *scratchA{nullptr}, *scratchB{nullptr};
+
+    explicit Impl(SRM &p) : planner(p), si(p.getSpaceInformation())
+    {
+        defaultObjective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    }
+
+    ~Impl()
+    {
+        for (auto &v : vertices)
+            si->freeState(v.state);
+        for (auto *st : statePool)
+            si->freeState(st);
+        for (auto *st : {scratchA, scratchB})
+            if (st != nullptr)
+                si->freeState(st);
+    }
+
+    // ---- states ------------------------------------------------------------------------------------------------
+
+    Position positionOf(const ob::State *state) const
+    {
+        if (se2)
+        {
+            const auto *s = state->as<ob::SE2StateSpace::StateType>();
+            return Position(s->getX(), s->getY());
+        }
+        const auto *s = state->as<ob::RealVectorStateSpace::StateType>();
+        return Position(s->values[0], s->values[1]);
+    }
+
+    void setPosition(ob::State *state, const Position &p) const
+    {
+        if (se2)
+        {
+            auto *s = state->as<ob::SE2StateSpace::StateType>();
+            s->setXY(p.x(), p.y());
+            s->setYaw(0.0);
+            return;
+        }
+        auto *s = state->as<ob::RealVectorStateSpace::StateType>();
+        s->values[0] = p.x();
+        s->values[1] = p.y();
+        for (unsigned int i = 2; i < si->getStateDimension(); ++i)
+            s->values[i] = 0.0;
+    }
+
+    ob::State *takeState()
+    {
+        if (statePool.empty())
+            return si->allocState();
+        ob::State *st = statePool.back();
+        statePool.pop_back();
+        return st;
+    }
+
+    // ---- graph -------------------------------------------------------------------------------------------------
+
+    std::size_t vertexCount() const
+    {
+        return vertices.size();
+    }
+
+    /** A vertex at \a state's position; the state is copied (\a state null: a road-map state at \a p). */
+    std::uint32_t addVertex(const Position &p, const ob::State *state)
+    {
+        const auto id = static_cast<std::uint32_t>(vertices.size());
+        Vertex v;
+        v.position = p;
+        v.state = takeState();
+        if (state != nullptr)
+            si->copyState(v.state, state);
+        else
+            setPosition(v.state, p);
+        vertices.push_back(v);
+        if (adjacency.size() < vertices.size())
+            adjacency.emplace_back();
+        adjacency[id].clear();
+        isGoal.resize(vertices.size(), 0);
+        isGoal[id] = 0;
+        side.resize(vertices.size(), 2);
+        side[id] = 2;
+        if (id >= baseVertices)
+            addedTree.insert(Entry(Point(p.x(), p.y()), id));
+        if (ufValid)
+            ufParent.push_back(id);
+        return id;
+    }
+
+    void touchVertex(std::uint32_t v)
+    {
+        if (v < baseVertices && vertexTouchEpoch[v] != epoch)
+        {
+            vertexTouchEpoch[v] = epoch;
+            touchedVertices.push_back(v);
+        }
+    }
+
+    std::uint32_t addEdge(std::uint32_t u, std::uint32_t v, EdgeValidity validity)
+    {
+        const auto id = static_cast<std::uint32_t>(edges.size());
+        Edge e;
+        e.u = u;
+        e.v = v;
+        e.validity = validity;
+        edges.push_back(e);
+        touchVertex(u);
+        touchVertex(v);
+        adjacency[u].push_back(id);
+        adjacency[v].push_back(id);
+        if (validity != EdgeValidity::Invalid)
+        {
+            ++liveEdges;
+            if (ufValid)
+                unite(u, v);
+        }
+        return id;
+    }
+
+    void setValidity(std::uint32_t id, EdgeValidity validity)
+    {
+        Edge &e = edges[id];
+        if (e.validity == validity)
+            return;
+        if (id < baseEdges && edgeLogEpoch[id] != epoch)
+        {
+            edgeLogEpoch[id] = epoch;
+            edgeLog.emplace_back(id, e.validity);
+        }
+        if (validity == EdgeValidity::Invalid)
+        {
+            --liveEdges;
+            ufValid = false;
+        }
+        else if (e.validity == EdgeValidity::Invalid)
+            ++liveEdges;
+        e.validity = validity;
+    }
+
+    bool hasEdge(std::uint32_t u, std::uint32_t v) const
+    {
+        const auto &a = adjacency[u].size() <= adjacency[v].size() ? adjacency[u] : adjacency[v];
+        for (const std::uint32_t id : a)
+        {
+            const Edge &e = edges[id];
+            if ((e.u == u && e.v == v) || (e.u == v && e.v == u))
+                return e.validity != EdgeValidity::Invalid;
+        }
+        return false;
+    }
+
+    std::uint32_t other(const Edge &e, std::uint32_t v) const
+    {
+        return e.u == v ? e.v : e.u;
+    }
+
+    const ob::Cost &edgeCost(std::uint32_t id)
+    {
+        Edge &e = edges[id];
+        if (!e.costKnown)
+        {
+            e.cost = objective->motionCost(vertices[e.u].state, vertices[e.v].state);
+            e.costKnown = true;
+        }
+        return e.cost;
+    }
+
+    /** Up to \a k vertices nearest to \a p, nearest first, with their distances. */
+    void nearestK(const Position &p, std::size_t k, std::vector<std::pair<double, std::uint32_t>> &out) const
+    {
+        out.clear();
+        if (k == 0)
+            return;
+        const Point q(p.x(), p.y());
+        for (const RTree *tree : {&baseTree, &addedTree})
+            for (auto it = tree->qbegin(bgi::nearest(q, static_cast<unsigned>(k))); it != tree->qend(); ++it)
+                out.emplace_back((vertices[it->second].position - p).norm(), it->second);
+        std::sort(out.begin(), out.end());
+        if (out.size() > k)
+            out.resize(k);
+    }
+
+    // ---- given road map and undo -----------------------------------------------------------------------------
+
+    void releaseAll()
+    {
+        for (auto &v : vertices)
+            statePool.push_back(v.state);
+        vertices.clear();
+        edges.clear();
+        for (auto &a : adjacency)
+            a.clear();
+        baseTree.clear();
+        addedTree.clear();
+        liveEdges = 0;
+        baseVertices = baseEdges = 0;
+        baseDegree.clear();
+        edgeLog.clear();
+        touchedVertices.clear();
+        edgeLogEpoch.clear();
+        vertexTouchEpoch.clear();
+        isGoal.clear();
+        side.clear();
+        ufValid = false;
+    }
+
+    /** Build the base part from the given road map (after setRoadMap(), once the space is known). */
+    void buildBase()
+    {
+        releaseAll();
+        baseDirty = false;
+        if (!given)
+            return;
+        const std::size_t n = given->vertexCount();
+        std::vector<Entry> entries;
+        entries.reserve(n);
+        vertices.reserve(n);
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            const Position p = given->vertex(i).position;
+            addVertex(p, nullptr);
+            entries.emplace_back(Point(p.x(), p.y()), static_cast<std::uint32_t>(i));
+        }
+        addedTree.clear();
+        baseTree = RTree(entries.begin(), entries.end());  // packed bulk load
+        for (const auto &[u, v] : given->edges())
+        {
+            const RoadMapEdge *e = given->edge(u, v);
+            if (e->validity == EdgeValidity::Invalid)
+                continue;
+            addEdge(static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(v), e->validity);
+        }
+        baseVertices = vertices.size();
+        baseEdges = edges.size();
+        baseDegree.resize(baseVertices);
+        for (std::size_t v = 0; v < baseVertices; ++v)
+            baseDegree[v] = static_cast<std::uint32_t>(adjacency[v].size());
+        edgeLogEpoch.assign(baseEdges, 0);
+        vertexTouchEpoch.assign(baseVertices, 0);
+        touchedVertices.clear();
+        edgeLog.clear();
+        costObjective = nullptr;
+    }
+
+    /** Undo everything since the last clear(): O(changes). */
+    void undo()
+    {
+        for (std::size_t v = baseVertices; v < vertices.size(); ++v)
+        {
+            statePool.push_back(vertices[v].state);
+            adjacency[v].clear();
+        }
+        vertices.resize(baseVertices);
+        for (std::size_t id = baseEdges; id < edges.size(); ++id)
+            if (edges[id].validity != EdgeValidity::Invalid)
+                --liveEdges;
+        edges.resize(baseEdges);
+        for (const auto &[id, old] : edgeLog)
+        {
+            const EdgeValidity now = edges[id].validity;
+            if (now == EdgeValidity::Invalid && old != EdgeValidity::Invalid)
+                ++liveEdges;
+            edges[id].validity = old;
+        }
+        edgeLog.clear();
+        for (const std::uint32_t v : touchedVertices)
+            adjacency[v].resize(baseDegree[v]);
+        touchedVertices.clear();
+        addedTree.clear();
+        isGoal.assign(vertices.size(), 0);
+        side.assign(vertices.size(), 2);
+        ++epoch;
+        if (epoch == 0)  // wrapped: reset the stamps
+        {
+            std::fill(edgeLogEpoch.begin(), edgeLogEpoch.end(), 0);
+            std::fill(vertexTouchEpoch.begin(), vertexTouchEpoch.end(), 0);
+            epoch = 1;
+        }
+        ufValid = false;
+    }
+
+    std::size_t changeCount() const
+    {
+        return (vertices.size() - baseVertices) + (edges.size() - baseEdges) + edgeLog.size();
+    }
+
+    // ---- components ----------------------------------------------------------------------------------------------
+
+    std::uint32_t find(std::uint32_t v)
+    {
+        while (ufParent[v] != v)
+        {
+            ufParent[v] = ufParent[ufParent[v]];
+            v = ufParent[v];
+        }
+        return v;
+    }
+
+    void unite(std::uint32_t a, std::uint32_t b)
+    {
+        a = find(a);
+        b = find(b);
+        if (a != b)
+            ufParent[std::max(a, b)] = std::min(a, b);
+    }
+
+    void ensureComponents()
+    {
+        if (ufValid)
+            return;
+        ufParent.resize(vertices.size());
+        for (std::uint32_t v = 0; v < vertices.size(); ++v)
+            ufParent[v] = v;
+        ufValid = true;
+        for (const Edge &e : edges)
+            if (e.validity != EdgeValidity::Invalid)
+                unite(e.u, e.v);
+    }
+
+    bool queryConnected()
+    {
+        ensureComponents();
+        for (const std::uint32_t s : starts)
+            for (const std::uint32_t t : goals)
+                if (find(s) == find(t))
+                    return true;
+        return false;
+    }
+
+    // ---- search --------------------------------------------------------------------------------------------------
+
+    void prepareScratch()
+    {
+        const std::size_t n = vertices.size();
+        if (g.size() < n)
+        {
+            g.resize(n);
+            h.resize(n);
+            parent.resize(n);
+            seen.resize(n, 0);
+            hSeen.resize(n, 0);
+            closed.resize(n, 0);
+        }
+        if (++stamp == 0)
+        {
+            std::fill(seen.begin(), seen.end(), 0);
+            std::fill(hSeen.begin(), hSeen.end(), 0);
+            std::fill(closed.begin(), closed.end(), 0);
+            stamp = 1;
+        }
+        heap.clear();
+    }
+
+    ob::Cost heuristic(std::uint32_t v)
+    {
+        if (!useHeuristic)
+            return objective->identityCost();
+        if (hSeen[v] == stamp)
+            return h[v];
+        hSeen[v] = stamp;
+        ob::Cost best = objective->infiniteCost();
+        if (goals.size() > magic::MAX_HEURISTIC_GOALS)
+            best = objective->costToGo(vertices[v].state, planner.pdef_->getGoal().get());
+        else
+            for (const std::uint32_t t : goals)
+                best = objective->betterCost(best, objective->motionCostHeuristic(vertices[v].state, vertices[t].state));
+        h[v] = best;
+        return best;
+    }
+
+    void push(const ob::Cost &f, const ob::Cost &gc, std::uint32_t v)
+    {
+        heap.push_back(HeapItem{f, gc, v});
+        std::push_heap(heap.begin(), heap.end(), [this](const HeapItem &a, const HeapItem &b)
+                       { return objective->isCostBetterThan(b.f, a.f); });
+    }
+
+    HeapItem pop()
+    {
+        std::pop_heap(heap.begin(), heap.end(), [this](const HeapItem &a, const HeapItem &b)
+                      { return objective->isCostBetterThan(b.f, a.f); });
+        HeapItem top = heap.back();
+        heap.pop_back();
+        return top;
+    }
+
+    enum class SearchResult
+    {
+        Found,
+        Unreachable,
+        Stopped
+    };
+
+    /** A* (Dijkstra without heuristic) from all start vertices to the nearest goal vertex on the live edges, assuming
+        unchecked edges free. Re-opens vertices whose cost improves, so an admissible heuristic that is not consistent
+        still gives a best path. */
+    SearchResult search(const ob::PlannerTerminationCondition &ptc, std::vector<std::uint32_t> &path, ob::Cost &cost)
+    {
+        prepareScratch();
+        ++planner.searches_;
+        for (const std::uint32_t s : starts)
+        {
+            g[s] = objective->identityCost();
+            parent[s] = NONE;
+            seen[s] = stamp;
+            push(objective->combineCosts(g[s], heuristic(s)), g[s], s);
+        }
+        unsigned int polls = 0;
+        while (!heap.empty())
+        {
+            if (++polls == magic::POLL_EXPANSIONS)
+            {
+                polls = 0;
+                if (ptc())
+                    return SearchResult::Stopped;
+            }
+            const HeapItem top = pop();
+            const std::uint32_t v = top.v;
+            if (objective->isCostBetterThan(g[v], top.g))
+                continue;  // a stale entry
+            if (isGoal[v] != 0)
+            {
+                path.clear();
+                for (std::uint32_t w = v; w != NONE; w = parent[w])
+                    path.push_back(w);
+                std::reverse(path.begin(), path.end());
+                cost = g[v];
+                return SearchResult::Found;
+            }
+            closed[v] = stamp;
+            for (const std::uint32_t id : adjacency[v])
+            {
+                const Edge &e = edges[id];
+                if (e.validity == EdgeValidity::Invalid)
+                    continue;
+                const std::uint32_t w = other(e, v);
+                const ob::Cost ng = objective->combineCosts(g[v], edgeCost(id));
+                if (seen[w] != stamp || objective->isCostBetterThan(ng, g[w]))
+                {
+                    seen[w] = stamp;
+                    g[w] = ng;
+                    parent[w] = v;
+                    push(objective->combineCosts(ng, heuristic(w)), ng, w);
+                }
+            }
+        }
+        return SearchResult::Unreachable;
+    }
+
+    /** Edge id of each step of \a path: the edge the search relaxed (the cheapest live one between the two). */
+    std::uint32_t pathEdge(std::uint32_t u, std::uint32_t v)
+    {
+        std::uint32_t bestId = NONE;
+        for (const std::uint32_t id : adjacency[u])
+        {
+            const Edge &e = edges[id];
+            if (e.validity == EdgeValidity::Invalid || other(e, u) != v)
+                continue;
+            if (bestId == NONE || objective->isCostBetterThan(edgeCost(id), edgeCost(bestId)))
+                bestId = id;
+        }
+        return bestId;
+    }
+
+    /** Check the path's edges that are not known valid; returns false when one was invalid (and deleted). */
+    bool validatePath(const std::vector<std::uint32_t> &path, const ob::PlannerTerminationCondition &ptc,
+                      bool &stopped)
+    {
+        stopped = false;
+        bool ok = true;
+        for (std::size_t i = 1; i < path.size(); ++i)
+        {
+            const std::uint32_t id = pathEdge(path[i - 1], path[i]);
+            if (id == NONE)
+            {
+                ok = false;
+                continue;
+            }
+            if (edges[id].validity == EdgeValidity::Valid)
+                continue;
+            if (ptc())
+            {
+                stopped = true;
+                return false;
+            }
+            const Edge &e = edges[id];
+            if (si->checkMotion(vertices[e.u].state, vertices[e.v].state))
+                setValidity(id, EdgeValidity::Valid);
+            else
+            {
+                const std::uint32_t a = e.u, b = e.v;
+                setValidity(id, EdgeValidity::Invalid);
+                ++planner.repairs_;
+                ok = false;
+                if (reconnectRadius > 0.0)
+                    reconnect(a, b, ptc);
+            }
+        }
+        return ok;
+    }
+
+    /** Breadth-first search alternately from u and v over live edges: true when they meet; otherwise \a component
+        holds the vertices of the side that was exhausted first. */
+    bool connected(std::uint32_t u, std::uint32_t v, std::vector<std::uint32_t> &component)
+    {
+        prepareScratch();
+        // seen: stamp for u's side, closed: stamp for v's side.
+        std::vector<std::uint32_t> qa{u}, qb{v};
+        seen[u] = stamp;
+        closed[v] = stamp;
+        std::size_t ia = 0, ib = 0;
+        while (ia < qa.size() && ib < qb.size())
+        {
+            for (int sideIndex = 0; sideIndex < 2; ++sideIndex)
+            {
+                auto &q = sideIndex == 0 ? qa : qb;
+                auto &i = sideIndex == 0 ? ia : ib;
+                auto &mine = sideIndex == 0 ? seen : closed;
+                auto &theirs = sideIndex == 0 ? closed : seen;
+                if (i >= q.size())
+                    break;
+                const std::uint32_t x = q[i++];
+                for (const std::uint32_t id : adjacency[x])
+                {
+                    const Edge &e = edges[id];
+                    if (e.validity == EdgeValidity::Invalid)
+                        continue;
+                    const std::uint32_t w = other(e, x);
+                    if (theirs[w] == stamp)
+                        return true;
+                    if (mine[w] != stamp)
+                    {
+                        mine[w] = stamp;
+                        q.push_back(w);
+                    }
+                }
+            }
+        }
+        component = ia >= qa.size() ? qa : qb;
+        return false;
+    }
+
+    /** After the deletion of a-b: when a and b are no longer connected, join a's and b's parts by the shortest free
+        motion between a vertex of the exhausted part and another vertex, both within the reconnection radius of a
+        or b (at most RECONNECT_ATTEMPTS checks). */
+    void reconnect(std::uint32_t a, std::uint32_t b, const ob::PlannerTerminationCondition &ptc)
+    {
+        std::vector<std::uint32_t> part;
+        if (connected(a, b, part))
+            return;
+        std::vector<std::uint8_t> inPart;  // small: only the vertices near a and b are looked up
+        std::vector<std::uint32_t> near;
+        for (const std::uint32_t end : {a, b})
+        {
+            const Position c = vertices[end].position;
+            const double r = reconnectRadius;
+            const bg::model::box<Point> box(Point(c.x() - r, c.y() - r), Point(c.x() + r, c.y() + r));
+            for (const RTree *tree : {&baseTree, &addedTree})
+                for (auto it = tree->qbegin(bgi::intersects(box)); it != tree->qend(); ++it)
+                    if ((vertices[it->second].position - c).norm() <= r)
+                        near.push_back(it->second);
+        }
+        std::sort(near.begin(), near.end());
+        near.erase(std::unique(near.begin(), near.end()), near.end());
+        std::sort(part.begin(), part.end());
+        std::vector<std::uint32_t> mine, others;
+        for (const std::uint32_t x : near)
+            (std::binary_search(part.begin(), part.end(), x) ? mine : others).push_back(x);
+        std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> pairs;
+        for (const std::uint32_t x : mine)
+            for (const std::uint32_t y : others)
+                pairs.emplace_back((vertices[x].position - vertices[y].position).norm(), x, y);
+        std::sort(pairs.begin(), pairs.end());
+        std::size_t tried = 0;
+        for (const auto &[d, x, y] : pairs)
+        {
+            if (tried++ >= magic::RECONNECT_ATTEMPTS || ptc())
+                break;
+            if (hasEdge(x, y))
+                continue;
+            if (si->checkMotion(vertices[x].state, vertices[y].state))
+            {
+                addEdge(x, y, EdgeValidity::Valid);
+                return;
+            }
+        }
+    }
+
+    // ---- query vertices ----------------------------------------------------------------------------------------
+
+    /** Add \a state as a vertex connected by checked motions to up to queryConnections of its nearest vertices. */
+    std::uint32_t addQueryVertex(const ob::State *state, const ob::PlannerTerminationCondition &ptc)
+    {
+        const Position p = positionOf(state);
+        std::vector<std::pair<double, std::uint32_t>> near;
+        nearestK(p, 2 * static_cast<std::size_t>(queryConnections), near);
+        const std::uint32_t w = addVertex(p, state);
+        unsigned int made = 0;
+        for (const auto &[d, u] : near)
+        {
+            if (made >= queryConnections || ptc())
+                break;
+            if (si->checkMotion(state, vertices[u].state))
+            {
+                addEdge(u, w, EdgeValidity::Valid);
+                ++made;
+            }
+        }
+        return w;
+    }
+
+    // ---- growth ------------------------------------------------------------------------------------------------
+
+    void addToSide(std::uint32_t v, int s)
+    {
+        side[v] = static_cast<std::uint8_t>(s);
+        ++sideCount[s];
+        sideVertices[s].push_back(v);
+        scanQueue[s].push_back(v);
+    }
+
+    /** One virtual scan of Alg. 1 from a vertex of the tree \a s (start 0, goal 1). */
+    void growOnce(int s, const ob::PlannerTerminationCondition &ptc)
+    {
+        if (sideVertices[s].empty())
+            return;
+        std::uint32_t from;
+        if (!scanQueue[s].empty())
+        {
+            from = scanQueue[s].front();
+            scanQueue[s].pop_front();
+        }
+        else
+            from = sideVertices[s][static_cast<std::size_t>(
+                rng.uniformInt(0, static_cast<int>(sideVertices[s].size()) - 1))];
+        ++planner.virtualScans_;
+        const Position origin = vertices[from].position;
+        ob::State *originState = vertices[from].state;
+        const double offset = rng.uniform01() * 2.0 * M_PI / raysPerScan;
+        std::vector<std::pair<double, std::uint32_t>> near;
+        for (unsigned int r = 0; r < raysPerScan; ++r)
+        {
+            if (ptc())
+                return;
+            originState = vertices[from].state;  // vertices may have been reallocated
+            const double angle = offset + 2.0 * M_PI * r / raysPerScan;
+            setPosition(scratchA, origin + effectiveRange * Position(std::cos(angle), std::sin(angle)));
+            si->enforceBounds(scratchA);
+            const Position end = positionOf(scratchA);
+            // The ray's range: the free part of the motion from the vertex, by the problem's motion validator.
+            std::pair<ob::State *, double> lastValid(nullptr, 0.0);
+            double fraction = 1.0;
+            if (!si->checkMotion(originState, scratchA, lastValid))
+                fraction = std::max(0.0, lastValid.second);
+            const Position candidate = origin + rng.uniform01() * fraction * (end - origin);
+            setPosition(scratchB, candidate);
+            if (!si->isValid(scratchB))
+                continue;
+            // Alg. 1: connect to the nearest vertex with a free motion; the scan's origin is known to be reachable.
+            nearestK(candidate, maxConnectionAttempts, near);
+            std::uint32_t to = NONE;
+            double distance = 0.0;
+            for (const auto &[d, u] : near)
+            {
+                if (u == from || si->checkMotion(scratchB, vertices[u].state))
+                {
+                    to = u;
+                    distance = d;
+                    break;
+                }
+            }
+            if (to == NONE)
+            {
+                to = from;
+                distance = (candidate - origin).norm();
+            }
+            if (distance < effectiveMinDistance)
+                continue;
+            const std::uint32_t w = addVertex(candidate, nullptr);
+            addEdge(to, w, EdgeValidity::Valid);
+            const int ws = side[to] < 2 ? side[to] : s;
+            addToSide(w, ws);
+            bridge(w, ptc);
+            if (queryConnected())
+                return;
+        }
+    }
+
+    /** Beyond Alg. 1: a new vertex tries motions to the nearest vertices of up to MAX_BRIDGES other components
+        within the bridge radius (this is how the start and goal trees meet). */
+    void bridge(std::uint32_t w, const ob::PlannerTerminationCondition &ptc)
+    {
+        ensureComponents();
+        const Position p = vertices[w].position;
+        const Point q(p.x(), p.y());
+        std::vector<std::uint32_t> tried;
+        unsigned int made = 0;
+        for (const RTree *tree : {&addedTree, &baseTree})
+        {
+            auto pred = [this, w, &tried](const Entry &e)
+            {
+                const std::uint32_t c = find(e.second);
+                if (c == find(w))
+                    return false;
+                return std::find(tried.begin(), tried.end(), c) == tried.end();
+            };
+            for (unsigned int k = 0; k < magic::MAX_BRIDGES && made < magic::MAX_BRIDGES; ++k)
+            {
+                auto it = tree->qbegin(bgi::nearest(q, 1) && bgi::satisfies(pred));
+                if (it == tree->qend())
+                    break;
+                const std::uint32_t u = it->second;
+                if ((vertices[u].position - p).norm() > effectiveBridge || ptc())
+                    break;
+                tried.push_back(find(u));
+                if (si->checkMotion(vertices[w].state, vertices[u].state))
+                {
+                    addEdge(u, w, EdgeValidity::Valid);
+                    ++made;
+                }
+            }
+        }
+    }
+
+    // ---- approximate solution ------------------------------------------------------------------------------------
+
+    /** The vertex connected to a start that is nearest the goal, and the path to it (Dijkstra on the live edges,
+        lazily validated). */
+    bool approximate(std::vector<std::uint32_t> &path, double &bestDistance)
+    {
+        const ob::Goal *goal = planner.pdef_->getGoal().get();
+        const ob::PlannerTerminationCondition never = ob::plannerNonTerminatingCondition();
+        for (std::size_t attempt = 0; attempt <= edges.size(); ++attempt)
+        {
+            prepareScratch();
+            std::uint32_t best = NONE;
+            bestDistance = std::numeric_limits<double>::infinity();
+            for (const std::uint32_t s : starts)
+            {
+                g[s] = objective->identityCost();
+                parent[s] = NONE;
+                seen[s] = stamp;
+                push(g[s], g[s], s);
+            }
+            while (!heap.empty())
+            {
+                const HeapItem top = pop();
+                const std::uint32_t v = top.v;
+                if (closed[v] == stamp || objective->isCostBetterThan(g[v], top.g))
+                    continue;
+                closed[v] = stamp;
+                double d = std::numeric_limits<double>::infinity();
+                goal->isSatisfied(vertices[v].state, &d);
+                if (d < bestDistance)
+                {
+                    bestDistance = d;
+                    best = v;
+                }
+                for (const std::uint32_t id : adjacency[v])
+                {
+                    const Edge &e = edges[id];
+                    if (e.validity == EdgeValidity::Invalid)
+                        continue;
+                    const std::uint32_t w = other(e, v);
+                    const ob::Cost ng = objective->combineCosts(g[v], edgeCost(id));
+                    if (seen[w] != stamp || objective->isCostBetterThan(ng, g[w]))
+                    {
+                        seen[w] = stamp;
+                        g[w] = ng;
+                        parent[w] = v;
+                        push(ng, ng, w);
+                    }
+                }
+            }
+            if (best == NONE)
+                return false;
+            path.clear();
+            for (std::uint32_t w = best; w != NONE; w = parent[w])
+                path.push_back(w);
+            std::reverse(path.begin(), path.end());
+            bool stopped = false;
+            if (validatePath(path, never, stopped))
+                return path.size() > 1;
+        }
+        return false;
+    }
+};
+
+// ---- the planner ---------------------------------------------------------------------------------------------------
+
+srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si) : ob::Planner(si, "SRM"), impl_(std::make_unique<Impl>(*this))
 {
     specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
     specs_.approximateSolutions = true;
     specs_.optimizingPaths = false;
     specs_.multithreaded = false;
     specs_.directed = false;
-    raysPerScan_ = magic::RAYS_PER_SCAN;
-    bridgeRadius_ = magic::BRIDGE_RADIUS;
-    reconnectRadius_ = magic::BRIDGE_RADIUS;
+    specs_.provingSolutionNonExistence = false;
+    specs_.canReportIntermediateSolutions = false;
 
     Planner::declareParam<double>("range", this, &SRM::setRange, &SRM::getRange, "0.:0.5:100.");
     Planner::declareParam<unsigned int>("rays_per_scan", this, &SRM::setRaysPerScan, &SRM::getRaysPerScan, "4:4:720");
@@ -60,6 +967,7 @@ srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si) : ob::Planner(si, "SR
                                   "0.:0.5:20.");
     Planner::declareParam<bool>("grow_given_roadmap", this, &SRM::setGrowGivenRoadMap, &SRM::getGrowGivenRoadMap,
                                 "0,1");
+    Planner::declareParam<bool>("heuristic", this, &SRM::setHeuristic, &SRM::getHeuristic, "0,1");
 
     addPlannerProgressProperty("vertices INTEGER", [this] { return std::to_string(vertexCount_.load()); });
     addPlannerProgressProperty("edges INTEGER", [this] { return std::to_string(edgeCount_.load()); });
@@ -68,286 +976,234 @@ srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si) : ob::Planner(si, "SR
     addPlannerProgressProperty("searches INTEGER", [this] { return std::to_string(searches_.load()); });
 }
 
-srm::planners::SRM::~SRM()
-{
-    freeQueryStates();
-    freePlannerDataStates();
-    if (scratchA_ != nullptr)
-        si_->freeState(scratchA_);
-    if (scratchB_ != nullptr)
-        si_->freeState(scratchB_);
-}
+srm::planners::SRM::~SRM() = default;
 
 void srm::planners::SRM::setRoadMap(const RoadMap &roadMap)
 {
-    given_ = std::make_unique<RoadMap>(roadMap);
+    impl_->given = roadMap.vertexCount() > 0 ? std::make_unique<RoadMap>(roadMap) : nullptr;
+    impl_->baseDirty = true;
     clear();
 }
 
 void srm::planners::SRM::clearGivenRoadMap()
 {
-    given_.reset();
+    impl_->given.reset();
+    impl_->baseDirty = true;
     clear();
+}
+
+bool srm::planners::SRM::hasGivenRoadMap() const
+{
+    return impl_->given != nullptr;
+}
+
+void srm::planners::SRM::setRange(double range)
+{
+    if (!(range >= 0.0) || !std::isfinite(range))
+        throw ompl::Exception(getName(), "range must be finite and >= 0, got " + std::to_string(range));
+    impl_->range = range;
+    setup_ = false;
+}
+double srm::planners::SRM::getRange() const
+{
+    return impl_->range;
+}
+void srm::planners::SRM::setRaysPerScan(unsigned int rays)
+{
+    if (rays == 0)
+        throw ompl::Exception(getName(), "rays_per_scan must be at least 1");
+    impl_->raysPerScan = rays;
+}
+unsigned int srm::planners::SRM::getRaysPerScan() const
+{
+    return impl_->raysPerScan;
+}
+void srm::planners::SRM::setMinVertexDistance(double d)
+{
+    if (!(d >= 0.0) || !std::isfinite(d))
+        throw ompl::Exception(getName(), "min_vertex_distance must be finite and >= 0, got " + std::to_string(d));
+    impl_->minVertexDistance = d;
+    setup_ = false;
+}
+double srm::planners::SRM::getMinVertexDistance() const
+{
+    return impl_->minVertexDistance;
+}
+void srm::planners::SRM::setMaxConnectionAttempts(unsigned int n)
+{
+    if (n == 0)
+        throw ompl::Exception(getName(), "max_connection_attempts must be at least 1");
+    impl_->maxConnectionAttempts = n;
+}
+unsigned int srm::planners::SRM::getMaxConnectionAttempts() const
+{
+    return impl_->maxConnectionAttempts;
+}
+void srm::planners::SRM::setQueryConnections(unsigned int k)
+{
+    if (k == 0)
+        throw ompl::Exception(getName(), "query_connections must be at least 1");
+    impl_->queryConnections = k;
+}
+unsigned int srm::planners::SRM::getQueryConnections() const
+{
+    return impl_->queryConnections;
+}
+void srm::planners::SRM::setBridgeRadius(double r)
+{
+    if (!(r >= 0.0) || !std::isfinite(r))
+        throw ompl::Exception(getName(), "bridge_radius must be finite and >= 0, got " + std::to_string(r));
+    impl_->bridgeRadius = r;
+    setup_ = false;
+}
+double srm::planners::SRM::getBridgeRadius() const
+{
+    return impl_->bridgeRadius;
+}
+void srm::planners::SRM::setReconnectRadius(double r)
+{
+    if (!(r >= 0.0) || !std::isfinite(r))
+        throw ompl::Exception(getName(), "reconnect_radius must be finite and >= 0, got " + std::to_string(r));
+    impl_->reconnectRadius = r;
+}
+double srm::planners::SRM::getReconnectRadius() const
+{
+    return impl_->reconnectRadius;
+}
+void srm::planners::SRM::setGrowGivenRoadMap(bool grow)
+{
+    impl_->growGiven = grow;
+}
+bool srm::planners::SRM::getGrowGivenRoadMap() const
+{
+    return impl_->growGiven;
+}
+void srm::planners::SRM::setHeuristic(bool use)
+{
+    impl_->useHeuristic = use;
+}
+bool srm::planners::SRM::getHeuristic() const
+{
+    return impl_->useHeuristic;
+}
+std::size_t srm::planners::SRM::getRepairCount() const
+{
+    return repairs_.load();
+}
+std::size_t srm::planners::SRM::getVirtualScanCount() const
+{
+    return virtualScans_.load();
+}
+std::size_t srm::planners::SRM::getSearchCount() const
+{
+    return searches_.load();
+}
+std::size_t srm::planners::SRM::getVertexCount() const
+{
+    return impl_->vertexCount();
+}
+std::size_t srm::planners::SRM::getEdgeCount() const
+{
+    return impl_->liveEdges;
+}
+std::size_t srm::planners::SRM::getChangeCount() const
+{
+    return impl_->changeCount();
 }
 
 void srm::planners::SRM::setup()
 {
     Planner::setup();
+    Impl &m = *impl_;
     const auto &space = si_->getStateSpace();
-    se2_ = space->getType() == ob::STATE_SPACE_SE2;
-    if (!se2_ && !(space->getType() == ob::STATE_SPACE_REAL_VECTOR && space->getDimension() >= 2))
+    m.se2 = space->getType() == ob::STATE_SPACE_SE2;
+    m.supported = m.se2 || (space->getType() == ob::STATE_SPACE_REAL_VECTOR && space->getDimension() >= 2);
+    if (!m.supported)
     {
-        OMPL_ERROR("%s: needs a RealVectorStateSpace of dimension >= 2 or an SE2StateSpace", getName().c_str());
+        OMPL_ERROR("%s: needs a RealVectorStateSpace of dimension >= 2 or an SE2StateSpace, not '%s'",
+                   getName().c_str(), space->getName().c_str());
         setup_ = false;
         return;
     }
-    effectiveRange_ = range_ > 0.0 ? range_ : magic::RANGE_FRACTION * space->getMaximumExtent();
-    if (!pdef_ || !pdef_->hasOptimizationObjective())
-        opt_ = std::make_shared<ob::PathLengthOptimizationObjective>(si_);
-    else
-        opt_ = pdef_->getOptimizationObjective();
-    euclideanHeuristic_ = std::dynamic_pointer_cast<ob::PathLengthOptimizationObjective>(opt_) != nullptr;
-    if (scratchA_ == nullptr)
-        scratchA_ = si_->allocState();
-    if (scratchB_ == nullptr)
-        scratchB_ = si_->allocState();
-    applyObjective();
+    m.effectiveRange = m.range > 0.0 ? m.range : magic::RANGE_FRACTION * space->getMaximumExtent();
+    m.effectiveMinDistance =
+        m.minVertexDistance > 0.0 ? m.minVertexDistance : magic::MIN_DISTANCE_FRACTION * m.effectiveRange;
+    m.effectiveBridge = m.bridgeRadius > 0.0 ? m.bridgeRadius : m.effectiveRange;
+    for (ob::State **st : {&m.scratchA, &m.scratchB})
+        if (*st == nullptr)
+            *st = si_->allocState();
+    if (m.baseDirty)
+        m.buildBase();
 }
 
-void srm::planners::SRM::applyObjective()
+void srm::planners::SRM::setProblemDefinition(const ob::ProblemDefinitionPtr &pdef)
 {
-    // Edge costs are the objective's motion costs between the vertex states, for the edges of a given road map
-    // as for those the planner adds (growth, query connections, reconnection after lazy deletions).
-    if (!opt_ || euclideanHeuristic_)
-    {
-        roadMap_.setEdgeCost({});
-        return;
-    }
-    // The function is copied with the road map (getRoadMap()), so it owns what it uses rather than pointing here.
-    const ob::SpaceInformationPtr si = si_;
-    const ob::OptimizationObjectivePtr opt = opt_;
-    const bool se2 = se2_;
-    auto deleter = [si](ob::State *st) { si->freeState(st); };
-    std::shared_ptr<ob::State> a(si->allocState(), deleter), b(si->allocState(), deleter);
-    auto write = [si, se2](ob::State *st, const Position &p)
-    {
-        if (se2)
-        {
-            st->as<ob::SE2StateSpace::StateType>()->setXY(p.x(), p.y());
-            st->as<ob::SE2StateSpace::StateType>()->setYaw(0.0);
-            return;
-        }
-        auto *r = st->as<ob::RealVectorStateSpace::StateType>();
-        r->values[0] = p.x();
-        r->values[1] = p.y();
-        for (unsigned int i = 2; i < si->getStateDimension(); ++i)
-            r->values[i] = 0.0;
-    };
-    roadMap_.setEdgeCost(
-        [opt, a, b, write](const Position &p, const Position &q)
-        {
-            write(a.get(), p);
-            write(b.get(), q);
-            return opt->motionCost(a.get(), b.get()).value();
-        });
-}
-
-void srm::planners::SRM::freeQueryStates()
-{
-    for (auto &entry : queryStates_)
-        si_->freeState(entry.second);
-    queryStates_.clear();
-    for (auto *st : pendingGoals_)
-        si_->freeState(st);
-    pendingGoals_.clear();
+    Planner::setProblemDefinition(pdef);
+    clearQuery();
 }
 
 void srm::planners::SRM::clear()
 {
-    Planner::clear();
-    freeQueryStates();
-    freePlannerDataStates();
-    startVertices_.clear();
-    goalVertices_.clear();
-    roadMap_ = given_ ? *given_ : RoadMap();
-    if (isSetup())
-        applyObjective();
-    nextScanVertex_ = 0;
+    Planner::clear();  // pis_.clear(), setup_ stays
+    Impl &m = *impl_;
+    m.starts.clear();
+    m.goals.clear();
+    m.queryGoal = nullptr;
+    if (m.baseDirty)
+    {
+        if (m.supported)
+            m.buildBase();
+        else
+            m.releaseAll();
+    }
+    else
+        m.undo();
+    for (int s = 0; s < 2; ++s)
+    {
+        m.scanQueue[s].clear();
+        m.sideVertices[s].clear();
+        m.sideCount[s] = 0;
+    }
     repairs_ = 0;
     virtualScans_ = 0;
     searches_ = 0;
-    updateProgress();
+    vertexCount_ = m.vertexCount();
+    edgeCount_ = m.liveEdges;
 }
 
 void srm::planners::SRM::clearQuery()
 {
-    // Keep the road map, including the vertices that the last query added (as PRM keeps its milestones), but
-    // forget which of them were the start and the goal. (Planner::clearQuery() would call clear().)
+    // Keep the road map, including the vertices the last query added (as PRM keeps its milestones), but forget which
+    // of them were the start and the goal. (Planner::clearQuery() would call clear().)
+    Impl &m = *impl_;
+    for (const std::uint32_t t : m.goals)
+        m.isGoal[t] = 0;
+    m.starts.clear();
+    m.goals.clear();
+    m.queryGoal = nullptr;
+    for (int s = 0; s < 2; ++s)
+    {
+        m.scanQueue[s].clear();
+        m.sideVertices[s].clear();
+        m.sideCount[s] = 0;
+    }
+    std::fill(m.side.begin(), m.side.end(), 2);
     pis_.restart();
-    startVertices_.clear();
-    goalVertices_.clear();
-    for (auto *st : pendingGoals_)
-        si_->freeState(st);
-    pendingGoals_.clear();
-}
-
-srm::Position srm::planners::SRM::positionOf(const ob::State *state) const
-{
-    if (se2_)
-    {
-        const auto *s = state->as<ob::SE2StateSpace::StateType>();
-        return Position(s->getX(), s->getY());
-    }
-    const auto *s = state->as<ob::RealVectorStateSpace::StateType>();
-    return Position(s->values[0], s->values[1]);
-}
-
-void srm::planners::SRM::setPosition(ob::State *state, const Position &p) const
-{
-    if (se2_)
-    {
-        auto *s = state->as<ob::SE2StateSpace::StateType>();
-        s->setXY(p.x(), p.y());
-        s->setYaw(0.0);
-        return;
-    }
-    auto *s = state->as<ob::RealVectorStateSpace::StateType>();
-    s->values[0] = p.x();
-    s->values[1] = p.y();
-    for (unsigned int i = 2; i < si_->getStateDimension(); ++i)
-        s->values[i] = 0.0;
-}
-
-const ob::State *srm::planners::SRM::vertexState(std::size_t v) const
-{
-    const auto it = queryStates_.find(v);
-    if (it != queryStates_.end())
-        return it->second;
-    setPosition(scratchA_, roadMap_.vertex(v).position);
-    return scratchA_;
-}
-
-bool srm::planners::SRM::checkSegment(const ob::State *a, const ob::State *b) const
-{
-    return si_->checkMotion(a, b);
-}
-
-void srm::planners::SRM::updateProgress()
-{
-    vertexCount_ = roadMap_.vertexCount();
-    edgeCount_ = roadMap_.edgeCount();
-}
-
-std::size_t srm::planners::SRM::connectState(const ob::State *state, const Position &position,
-                                             std::optional<std::size_t> v)
-{
-    // Motions are checked before the vertex exists, so that a goal joins the road map only once connected.
-    std::vector<std::pair<std::size_t, double>> valid;
-    for (const std::size_t u : roadMap_.nearestK(position, queryConnections_ + 1))
-    {
-        if (v && (u == *v || roadMap_.hasEdge(u, *v)))
-            continue;
-        const auto it = queryStates_.find(u);
-        const ob::State *other = it != queryStates_.end() ? it->second : nullptr;
-        if (other == nullptr)
-        {
-            setPosition(scratchB_, roadMap_.vertex(u).position);
-            other = scratchB_;
-        }
-        if (valid.size() < queryConnections_ && si_->checkMotion(state, other))
-            valid.emplace_back(u, opt_->motionCost(state, other).value());
-    }
-    if (valid.empty())
-        return 0;
-    const std::size_t w = v ? *v : roadMap_.addVertex(position);
-    if (!v)
-        queryStates_[w] = si_->cloneState(state);
-    for (const auto &[u, cost] : valid)
-        roadMap_.addEdge(u, w, EdgeValidity::Valid, cost);
-    lastConnected_ = w;
-    return valid.size();
-}
-
-std::optional<std::size_t> srm::planners::SRM::addQueryVertex(const ob::State *state, bool mustConnect)
-{
-    const Position p = positionOf(state);
-    std::optional<std::size_t> v;
-    if (connectState(state, p, std::nullopt) > 0)
-        v = lastConnected_;
-    else if (!mustConnect)
-    {
-        // An empty road map (or one the state cannot reach yet) gets the state as a root.
-        v = roadMap_.addVertex(p);
-        queryStates_[*v] = si_->cloneState(state);
-    }
-    updateProgress();
-    return v;
-}
-
-void srm::planners::SRM::growOnce()
-{
-    const std::size_t n = roadMap_.vertexCount();
-    if (n == 0)
-        return;
-    // New vertices are scanned in the order they were added (the frontier of the road map first); once every
-    // vertex has been scanned, scan vertices chosen uniformly at random.
-    const std::size_t from = nextScanVertex_ < n ? nextScanVertex_++ : static_cast<std::size_t>(rng_.uniformInt(0, static_cast<int>(n - 1)));
-    const Position origin = roadMap_.vertex(from).position;
-    ob::State *originState = si_->allocState();
-    si_->copyState(originState, vertexState(from));
-    ob::State *rayEnd = si_->allocState();
-    ob::State *candidateState = si_->allocState();
-
-    const double offset = rng_.uniform01() * 2.0 * M_PI / raysPerScan_;
-    // Beyond Alg. 1: bridging edges join the trees that several roots (starts, a given road map that a start does
-    // not reach) or lazy deletions leave behind (RoadMapParams::bridgeRadius).
-    RoadMapParams params = params_;
-    params.bridgeRadius = bridgeRadius_;
-    auto checker = [this, candidateState](const Position &a, const Position &b) {
-        setPosition(candidateState, a);
-        setPosition(scratchB_, b);
-        return si_->checkMotion(candidateState, scratchB_);
-    };
-    for (unsigned int r = 0; r < raysPerScan_; ++r)
-    {
-        const double angle = offset + 2.0 * M_PI * r / raysPerScan_;
-        Position end = origin + effectiveRange_ * Position(std::cos(angle), std::sin(angle));
-        setPosition(rayEnd, end);
-        si_->enforceBounds(rayEnd);
-        end = positionOf(rayEnd);
-        // The ray's range: the free part of the motion from the vertex, by the problem's motion validator.
-        std::pair<ob::State *, double> lastValid(nullptr, 0.0);
-        double fraction = 1.0;
-        if (!si_->checkMotion(originState, rayEnd, lastValid))
-            fraction = std::max(0.0, lastValid.second);
-        const double t = rng_.uniform01() * fraction;
-        const Position candidate = origin + t * (end - origin);
-        setPosition(candidateState, candidate);
-        if (!si_->isValid(candidateState))
-            continue;
-        const auto added = roadMap_.addCandidate(candidate, checker, params, nullptr, EdgeValidity::Valid);
-        if (!added)
-            continue;
-        // Edge costs from the objective (the road map made them lengths), for the Alg. 1 edge and the bridges.
-        for (const std::size_t u : roadMap_.neighbors(*added))
-        {
-            setPosition(candidateState, candidate);
-            setPosition(scratchB_, roadMap_.vertex(u).position);
-            roadMap_.edge(u, *added)->cost = opt_->motionCost(candidateState, scratchB_).value();
-        }
-    }
-    si_->freeState(originState);
-    si_->freeState(rayEnd);
-    si_->freeState(candidateState);
-    ++virtualScans_;
-    updateProgress();
 }
 
 ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationCondition &ptc)
 {
-    checkValidity();
+    Impl &m = *impl_;
     if (!isSetup())
         setup();
+    if (!isSetup())
+    {
+        OMPL_ERROR("%s: not set up (unsupported state space)", getName().c_str());
+        return ob::PlannerStatus::ABORT;
+    }
+    checkValidity();
+    if (m.baseDirty)
+        m.buildBase();
     auto *goal = dynamic_cast<ob::GoalSampleableRegion *>(pdef_->getGoal().get());
     if (goal == nullptr)
     {
@@ -355,12 +1211,35 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
     }
 
-    // Start states become road-map vertices (the root of the road map when it is empty). Goal states join the road
-    // map only when a motion to it is valid: Alg. 1 connects every candidate to one vertex, so a goal added as a
-    // second root would grow a second tree that never meets the first.
+    // The query must be the problem definition's current one: a goal or start states replaced in the same problem
+    // definition (without setProblemDefinition() or clearQuery()) start a new query.
+    bool stale = m.queryGoal != nullptr && m.queryGoal != pdef_->getGoal().get();
+    for (std::size_t i = 0; !stale && i < m.starts.size(); ++i)
+        stale = i >= pdef_->getStartStateCount() ||
+                !si_->equalStates(pdef_->getStartState(static_cast<unsigned int>(i)), m.vertices[m.starts[i]].state);
+    if (stale)
+        clearQuery();
+    m.queryGoal = pdef_->getGoal().get();
+
+    m.objective = pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective;
+    if (m.objective.get() != m.costObjective)
+    {
+        for (auto &e : m.edges)
+            e.costKnown = false;
+        m.costObjective = m.objective.get();
+    }
+
+    const bool mayGrow = !m.given || m.growGiven;
+    // Start states become vertices, connected to their nearest vertices by checked motions (the roots of the start
+    // tree when the road map grows).
     while (const ob::State *st = pis_.nextStart())
-        startVertices_.push_back(*addQueryVertex(st, false));
-    if (startVertices_.empty())
+    {
+        const std::uint32_t v = m.addQueryVertex(st, ptc);
+        m.starts.push_back(v);
+        if (mayGrow)
+            m.addToSide(v, 0);
+    }
+    if (m.starts.empty())
     {
         OMPL_ERROR("%s: There are no valid initial states!", getName().c_str());
         return ob::PlannerStatus::INVALID_START;
@@ -370,7 +1249,15 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         OMPL_ERROR("%s: Insufficient states in sampleable goal region", getName().c_str());
         return ob::PlannerStatus::INVALID_GOAL;
     }
-    if (goalVertices_.empty() && pendingGoals_.empty())
+    auto addGoal = [&](const ob::State *st)
+    {
+        const std::uint32_t v = m.addQueryVertex(st, ptc);
+        m.goals.push_back(v);
+        m.isGoal[v] = 1;
+        if (mayGrow && m.side[v] == 2)
+            m.addToSide(v, 1);
+    };
+    if (m.goals.empty())
     {
         const ob::State *st = pis_.nextGoal(ptc);
         if (st == nullptr)
@@ -378,143 +1265,151 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
             OMPL_ERROR("%s: Unable to find any valid goal states", getName().c_str());
             return ob::PlannerStatus::INVALID_GOAL;
         }
-        pendingGoals_.push_back(si_->cloneState(st));
+        addGoal(st);
     }
-    OMPL_INFORM("%s: Starting with %zu vertices", getName().c_str(), roadMap_.vertexCount());
+    while (pis_.haveMoreGoalStates() && m.goals.size() < goal->maxSampleCount() && !ptc())
+    {
+        const ob::State *st = pis_.nextGoal();
+        if (st == nullptr)
+            break;
+        addGoal(st);
+    }
+    OMPL_DEBUG("%s: Starting with %zu vertices", getName().c_str(), m.vertexCount());
 
-    const bool mayGrow = !given_ || growGiven_;
-    roadMap_.setReconnection(reconnectRadius_);
-    auto stop = [&ptc] { return ptc(); };
-    std::optional<RoadMapPath> best;
-    auto segment = [this](const Position &a, const Position &b) {
-        // Lazy check of an edge, between the vertex positions (yaw 0 for SE2, as every road-map state).
-        setPosition(scratchA_, a);
-        setPosition(scratchB_, b);
-        return si_->checkMotion(scratchA_, scratchB_);
-    };
-
+    std::vector<std::uint32_t> path;
+    ob::Cost cost;
+    bool found = false;
     while (!ptc())
     {
-        for (auto it = pendingGoals_.begin(); it != pendingGoals_.end();)
+        if (!mayGrow || m.queryConnected())
         {
-            if (const auto v = addQueryVertex(*it, true))
+            const auto r = m.search(ptc, path, cost);
+            if (r == Impl::SearchResult::Found)
             {
-                goalVertices_.push_back(*v);
-                si_->freeState(*it);
-                it = pendingGoals_.erase(it);
-            }
-            else
-                ++it;
-        }
-        for (const std::size_t s : startVertices_)
-        {
-            for (const std::size_t g : goalVertices_)
-            {
-                auto path = roadMap_.findPath(s, g, segment, stop, euclideanHeuristic_ ? 1.0 : 0.0);
-                if (path)
+                bool stopped = false;
+                if (m.validatePath(path, ptc, stopped))
                 {
-                    repairs_ += path->repairs;
-                    searches_ += path->searches;
-                    if (!best || path->cost < best->cost)
-                        best = std::move(path);
+                    found = true;
+                    break;
                 }
+                if (stopped)
+                    break;
+                continue;  // repaired: search again
             }
+            if (r == Impl::SearchResult::Stopped || !mayGrow)
+                break;
         }
-        updateProgress();
-        if (best || !mayGrow || ptc())
-            break;
-        for (unsigned int k = 0; k < magic::SCANS_PER_SEARCH && !ptc(); ++k)
-            growOnce();
+        // Grow the smaller tree by one virtual scan.
+        const int s = m.sideCount[0] <= m.sideCount[1] ? 0 : 1;
+        m.growOnce(s, ptc);
+        vertexCount_ = m.vertexCount();
+        edgeCount_ = m.liveEdges;
         // Sample more goal states while the goal region offers them.
-        if (goal->maxSampleCount() > goalVertices_.size() + pendingGoals_.size() && pis_.haveMoreGoalStates())
+        if (pis_.haveMoreGoalStates() && m.goals.size() < goal->maxSampleCount())
             if (const ob::State *st = pis_.nextGoal())
-                pendingGoals_.push_back(si_->cloneState(st));
+                addGoal(st);
     }
+    vertexCount_ = m.vertexCount();
+    edgeCount_ = m.liveEdges;
 
-    if (best)
+    if (found)
     {
-        auto path = std::make_shared<og::PathGeometric>(si_);
-        for (const std::size_t v : best->vertices)
-            path->append(vertexState(v));
-        ob::PlannerSolution psol(path);
-        psol.setPlannerName(getName());
-        pdef_->addSolutionPath(psol);
-        OMPL_INFORM("%s: Solution with %zu vertices, cost %.3f, %zu lazy repairs; road map has %zu vertices",
-                    getName().c_str(), best->vertices.size(), best->cost, best->repairs, roadMap_.vertexCount());
-        return ob::PlannerStatus::EXACT_SOLUTION;
-    }
-
-    // Approximate solution: the path to the vertex nearest the goal among those reachable from a start.
-    double bestDistance = std::numeric_limits<double>::infinity();
-    std::optional<RoadMapPath> approx;
-    for (const std::size_t s : startVertices_)
-    {
+        auto pathOut = std::make_shared<og::PathGeometric>(si_);
+        for (const std::uint32_t v : path)
+            pathOut->append(m.vertices[v].state);
+        // Exact only when it ends in the current goal (the goal vertices are its states).
         double d = 0.0;
-        goal->isSatisfied(vertexState(s), &d);
-        if (d < bestDistance)
-        {
-            bestDistance = d;
-            approx = RoadMapPath{{s}, 0.0, 0, 0};
-        }
-        for (const std::size_t u : roadMap_.neighbors(s))
-        {
-            goal->isSatisfied(vertexState(u), &d);
-            if (d < bestDistance)
-            {
-                auto p = roadMap_.findPath(s, u, segment, {}, euclideanHeuristic_ ? 1.0 : 0.0);
-                if (p)
-                {
-                    bestDistance = d;
-                    approx = std::move(p);
-                }
-            }
-        }
+        const bool exact = goal->isSatisfied(m.vertices[path.back()].state, &d);
+        ob::PlannerSolution psol(pathOut);
+        psol.setPlannerName(getName());
+        if (!exact)
+            psol.setApproximate(d);
+        pdef_->addSolutionPath(psol);
+        OMPL_DEBUG("%s: Solution with %zu states, cost %.3f; road map has %zu vertices", getName().c_str(),
+                   path.size(), cost.value(), m.vertexCount());
+        return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
     }
-    if (approx && approx->vertices.size() > 1)
+
+    double distance = 0.0;
+    if (m.approximate(path, distance))
     {
-        auto path = std::make_shared<og::PathGeometric>(si_);
-        for (const std::size_t v : approx->vertices)
-            path->append(vertexState(v));
-        pdef_->addSolutionPath(path, true, bestDistance, getName());
-        OMPL_INFORM("%s: Approximate solution, %.3f from the goal", getName().c_str(), bestDistance);
+        auto pathOut = std::make_shared<og::PathGeometric>(si_);
+        for (const std::uint32_t v : path)
+            pathOut->append(m.vertices[v].state);
+        pdef_->addSolutionPath(pathOut, true, distance, getName());
+        vertexCount_ = m.vertexCount();
+        edgeCount_ = m.liveEdges;
+        OMPL_INFORM("%s: Approximate solution, %.3f from the goal", getName().c_str(), distance);
         return ob::PlannerStatus::APPROXIMATE_SOLUTION;
     }
-    OMPL_INFORM("%s: No solution; road map has %zu vertices", getName().c_str(), roadMap_.vertexCount());
+    OMPL_INFORM("%s: No solution; road map has %zu vertices", getName().c_str(), m.vertexCount());
     return ob::PlannerStatus::TIMEOUT;
 }
 
 void srm::planners::SRM::getPlannerData(ob::PlannerData &data) const
 {
     Planner::getPlannerData(data);
-    // PlannerData keeps pointers to the planner's states (until decoupleFromPlanner()): the road map stores
-    // positions, so states are made here and owned by the planner until the next call or clear().
-    freePlannerDataStates();
-    auto &states = plannerDataStates_;
-    states.resize(roadMap_.vertexCount(), nullptr);
-    for (std::size_t v = 0; v < roadMap_.vertexCount(); ++v)
+    Impl &m = *impl_;
+    // The vertices' states are the planner's own: they stay valid until clear().
+    std::vector<std::uint8_t> tagged(m.vertexCount(), 0);
+    for (const std::uint32_t v : m.starts)
+        if (tagged[v] == 0)
+        {
+            data.addStartVertex(ob::PlannerDataVertex(m.vertices[v].state));
+            tagged[v] = 1;
+        }
+    for (const std::uint32_t v : m.goals)
+        if (tagged[v] == 0)
+        {
+            data.addGoalVertex(ob::PlannerDataVertex(m.vertices[v].state));
+            tagged[v] = 1;
+        }
+    for (std::size_t v = 0; v < m.vertexCount(); ++v)
+        data.addVertex(ob::PlannerDataVertex(m.vertices[v].state));
+    if (m.objective == nullptr)
+        m.objective = pdef_ && pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective;
+    if (m.objective.get() != m.costObjective)
     {
-        states[v] = si_->allocState();
-        si_->copyState(states[v], vertexState(v));
+        for (auto &e : m.edges)
+            e.costKnown = false;
+        m.costObjective = m.objective.get();
     }
-    for (const std::size_t v : startVertices_)
-        data.addStartVertex(ob::PlannerDataVertex(states[v]));
-    for (const std::size_t v : goalVertices_)
-        data.addGoalVertex(ob::PlannerDataVertex(states[v]));
-    for (std::size_t v = 0; v < roadMap_.vertexCount(); ++v)
-        data.addVertex(ob::PlannerDataVertex(states[v]));
-    for (const auto &[u, v] : roadMap_.edges())
+    for (std::uint32_t id = 0; id < m.edges.size(); ++id)
     {
-        const ob::Cost w(roadMap_.edge(u, v)->cost);
-        data.addEdge(ob::PlannerDataVertex(states[u]), ob::PlannerDataVertex(states[v]), ob::PlannerDataEdge(), w);
-        data.addEdge(ob::PlannerDataVertex(states[v]), ob::PlannerDataVertex(states[u]), ob::PlannerDataEdge(), w);
+        const Impl::Edge &e = m.edges[id];
+        if (e.validity == EdgeValidity::Invalid)
+            continue;
+        const ob::Cost w = m.edgeCost(id);
+        data.addEdge(ob::PlannerDataVertex(m.vertices[e.u].state), ob::PlannerDataVertex(m.vertices[e.v].state),
+                     ob::PlannerDataEdge(), w);
+        data.addEdge(ob::PlannerDataVertex(m.vertices[e.v].state), ob::PlannerDataVertex(m.vertices[e.u].state),
+                     ob::PlannerDataEdge(), w);
     }
     data.properties["lazy repairs INTEGER"] = std::to_string(repairs_.load());
     data.properties["virtual scans INTEGER"] = std::to_string(virtualScans_.load());
 }
 
-void srm::planners::SRM::freePlannerDataStates() const
+srm::RoadMap srm::planners::SRM::getRoadMap() const
 {
-    for (auto *st : plannerDataStates_)
-        si_->freeState(st);
-    plannerDataStates_.clear();
+    const Impl &m = *impl_;
+    RoadMap out = m.given ? *m.given : RoadMap();
+    if (m.baseDirty)
+        return out;
+    for (std::size_t v = m.baseVertices; v < m.vertexCount(); ++v)
+        out.addVertex(m.vertices[v].position);
+    for (const auto &[id, old] : m.edgeLog)
+    {
+        const Impl::Edge &e = m.edges[id];
+        if (e.validity == EdgeValidity::Invalid)
+            out.removeEdge(e.u, e.v);
+        else if (RoadMapEdge *re = out.edge(e.u, e.v))
+            re->validity = e.validity;
+    }
+    for (std::size_t id = m.baseEdges; id < m.edges.size(); ++id)
+    {
+        const Impl::Edge &e = m.edges[id];
+        if (e.validity != EdgeValidity::Invalid && e.u != e.v)
+            out.addEdge(e.u, e.v, e.validity);
+    }
+    return out;
 }

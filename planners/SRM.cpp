@@ -7,7 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <deque>
+#include <functional>
+#include <iterator>
 #include <limits>
 #include <tuple>
 #include <utility>
@@ -31,9 +32,9 @@ namespace srm
         namespace magic
         {
             /** \brief Rays of one virtual scan. */
-            static const unsigned int RAYS_PER_SCAN = 36;
+            static const unsigned int RAYS_PER_SCAN = 16;
             /** \brief Fraction of the space's maximum extent used as ray length when no range is set. */
-            static const double RANGE_FRACTION = 0.1;
+            static const double RANGE_FRACTION = 0.2;
             /** \brief Fraction of the range used as Alg. 1's minimum vertex distance when none is set. */
             static const double MIN_DISTANCE_FRACTION = 0.2;
             /** \brief Nearest vertices tried per candidate. */
@@ -141,9 +142,10 @@ struct srm::planners::SRM::Impl
     // Growth: components (union-find over live edges), the scan queues of the start and goal trees.
     std::vector<std::uint32_t> ufParent;
     bool ufValid{false};
-    std::deque<std::uint32_t> scanQueue[2];
+    std::vector<std::pair<double, std::uint32_t>> scanQueue[2];  // min-heaps by distance to the other tree's root
     std::vector<std::uint8_t> side;  // 0 start tree, 1 goal tree, 2 neither
     std::size_t sideCount[2]{0, 0};
+    double minDistanceScale[2]{1.0, 1.0};
     std::vector<std::uint32_t> sideVertices[2];
     ompl::RNG rng;
 
@@ -152,6 +154,7 @@ struct srm::planners::SRM::Impl
     std::vector<std::uint32_t> parent, seen, hSeen, closed;
     std::uint32_t stamp{0};
     std::vector<HeapItem> heap;
+    mutable std::vector<Entry> nearScratch;
 
     // Scratch states.
     ob::State *scratchA{nullptr}, *scratchB{nullptr};
@@ -329,8 +332,14 @@ struct srm::planners::SRM::Impl
             return;
         const Point q(p.x(), p.y());
         for (const RTree *tree : {&baseTree, &addedTree})
-            for (auto it = tree->qbegin(bgi::nearest(q, static_cast<unsigned>(k))); it != tree->qend(); ++it)
-                out.emplace_back((vertices[it->second].position - p).norm(), it->second);
+        {
+            if (tree->empty())
+                continue;
+            nearScratch.clear();
+            tree->query(bgi::nearest(q, static_cast<unsigned>(k)), std::back_inserter(nearScratch));
+            for (const Entry &e : nearScratch)
+                out.emplace_back((vertices[e.second].position - p).norm(), e.second);
+        }
         std::sort(out.begin(), out.end());
         if (out.size() > k)
             out.resize(k);
@@ -772,7 +781,17 @@ struct srm::planners::SRM::Impl
         side[v] = static_cast<std::uint8_t>(s);
         ++sideCount[s];
         sideVertices[s].push_back(v);
-        scanQueue[s].push_back(v);
+        pushScan(v, s);
+    }
+
+    /** Queue \a v for a virtual scan of tree \a s: greedy best-first growth, the vertex nearest the other tree's
+        root first. */
+    void pushScan(std::uint32_t v, int s)
+    {
+        const auto &target = s == 0 ? goals : starts;
+        const double key = target.empty() ? 0.0 : (vertices[v].position - vertices[target.front()].position).norm();
+        scanQueue[s].emplace_back(key, v);
+        std::push_heap(scanQueue[s].begin(), scanQueue[s].end(), std::greater<>());
     }
 
     /** One virtual scan of Alg. 1 from a vertex of the tree \a s (start 0, goal 1). */
@@ -780,15 +799,19 @@ struct srm::planners::SRM::Impl
     {
         if (sideVertices[s].empty())
             return;
-        std::uint32_t from;
-        if (!scanQueue[s].empty())
+        if (scanQueue[s].empty())
         {
-            from = scanQueue[s].front();
-            scanQueue[s].pop_front();
+            // Every vertex of the tree was scanned and the tree still does not reach the other: Alg. 1's minimum
+            // distance may be what stops it (a narrow passage whose candidates all fall near existing vertices).
+            // Halve it for this tree and scan the tree again, nearest the target first; the distance tends to 0,
+            // so the growth cannot stall for good.
+            minDistanceScale[s] *= 0.5;
+            for (const std::uint32_t v : sideVertices[s])
+                pushScan(v, s);
         }
-        else
-            from = sideVertices[s][static_cast<std::size_t>(
-                rng.uniformInt(0, static_cast<int>(sideVertices[s].size()) - 1))];
+        std::pop_heap(scanQueue[s].begin(), scanQueue[s].end(), std::greater<>());
+        const std::uint32_t from = scanQueue[s].back().second;
+        scanQueue[s].pop_back();
         ++planner.virtualScans_;
         const Position origin = vertices[from].position;
         ob::State *originState = vertices[from].state;
@@ -813,24 +836,29 @@ struct srm::planners::SRM::Impl
             if (!si->isValid(scratchB))
                 continue;
             // Alg. 1: connect to the nearest vertex with a free motion; the scan's origin is known to be reachable.
-            nearestK(candidate, maxConnectionAttempts, near);
             std::uint32_t to = NONE;
             double distance = 0.0;
-            for (const auto &[d, u] : near)
+            for (const std::size_t k : {std::size_t{1}, static_cast<std::size_t>(maxConnectionAttempts)})
             {
-                if (u == from || si->checkMotion(scratchB, vertices[u].state))
+                nearestK(candidate, k, near);
+                for (std::size_t i = k == 1 ? 0 : 1; i < near.size() && to == NONE; ++i)
                 {
-                    to = u;
-                    distance = d;
-                    break;
+                    const std::uint32_t u = near[i].second;
+                    if (u == from || si->checkMotion(scratchB, vertices[u].state))
+                    {
+                        to = u;
+                        distance = near[i].first;
+                    }
                 }
+                if (to != NONE || k >= maxConnectionAttempts)
+                    break;
             }
             if (to == NONE)
             {
                 to = from;
                 distance = (candidate - origin).norm();
             }
-            if (distance < effectiveMinDistance)
+            if (distance < minDistanceScale[s] * effectiveMinDistance)
                 continue;
             const std::uint32_t w = addVertex(candidate, nullptr);
             addEdge(to, w, EdgeValidity::Valid);
@@ -1128,7 +1156,7 @@ void srm::planners::SRM::setup()
     m.effectiveRange = m.range > 0.0 ? m.range : magic::RANGE_FRACTION * space->getMaximumExtent();
     m.effectiveMinDistance =
         m.minVertexDistance > 0.0 ? m.minVertexDistance : magic::MIN_DISTANCE_FRACTION * m.effectiveRange;
-    m.effectiveBridge = m.bridgeRadius > 0.0 ? m.bridgeRadius : m.effectiveRange;
+    m.effectiveBridge = m.bridgeRadius > 0.0 ? m.bridgeRadius : std::numeric_limits<double>::infinity();
     for (ob::State **st : {&m.scratchA, &m.scratchB})
         if (*st == nullptr)
             *st = si_->allocState();
@@ -1163,6 +1191,7 @@ void srm::planners::SRM::clear()
         m.scanQueue[s].clear();
         m.sideVertices[s].clear();
         m.sideCount[s] = 0;
+        m.minDistanceScale[s] = 1.0;
     }
     repairs_ = 0;
     virtualScans_ = 0;
@@ -1186,6 +1215,7 @@ void srm::planners::SRM::clearQuery()
         m.scanQueue[s].clear();
         m.sideVertices[s].clear();
         m.sideCount[s] = 0;
+        m.minDistanceScale[s] = 1.0;
     }
     std::fill(m.side.begin(), m.side.end(), 2);
     pis_.restart();

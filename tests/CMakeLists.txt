@@ -40,6 +40,7 @@ srm_add_test(test_GridValidityChecker unit/planners/test_GridValidityChecker.cpp
 srm_add_test(test_FootprintValidityChecker unit/planners/test_FootprintValidityChecker.cpp srm_planners)
 srm_add_test(test_GridSetup unit/planners/test_GridSetup.cpp srm_planners)
 srm_add_test(test_ExplorationStrategy unit/planners/test_ExplorationStrategy.cpp srm_planners)
+srm_add_test(test_SRM unit/planners/test_SRM.cpp srm_planners srm_optimization srm_evaluation)
 
 # optimization
 srm_add_test(test_PathReward unit/optimization/test_PathReward.cpp srm_optimization srm_evaluation)

@@ -137,7 +137,13 @@ struct srm::planners::SRM::Impl
     // The query.
     std::vector<std::uint32_t> starts, goals;
     std::vector<std::uint8_t> isGoal;
-    const ob::Goal *queryGoal{nullptr};
+    // The goal of the query (weak: a replaced goal is expired even when a new one takes its address).
+    std::weak_ptr<ob::Goal> queryGoal;
+    bool haveQueryGoal{false};
+    // Query vertices whose connection the termination condition cut short, and goal states it kept from joining.
+    std::vector<std::uint32_t> incomplete;
+    std::vector<ob::State *> pendingGoalStates;
+    std::size_t goalStatesTaken{0};  // goal states taken from the input states (some may not have become vertices)
 
     // Growth: components (union-find over live edges), the scan queues of the start and goal trees.
     std::vector<std::uint32_t> ufParent;
@@ -169,6 +175,8 @@ struct srm::planners::SRM::Impl
         for (auto &v : vertices)
             si->freeState(v.state);
         for (auto *st : statePool)
+            si->freeState(st);
+        for (auto *st : pendingGoalStates)
             si->freeState(st);
         for (auto *st : {scratchA, scratchB})
             if (st != nullptr)
@@ -753,25 +761,69 @@ struct srm::planners::SRM::Impl
 
     // ---- query vertices ----------------------------------------------------------------------------------------
 
-    /** Add \a state as a vertex connected by checked motions to up to queryConnections of its nearest vertices. */
-    std::uint32_t addQueryVertex(const ob::State *state, const ob::PlannerTerminationCondition &ptc)
+    /** Connect vertex \a w (a start or goal) by checked motions to up to queryConnections of its nearest vertices (of
+        the 2 queryConnections nearest) that it has no edge to; returns false when \a ptc cut this short. */
+    bool connectQueryVertex(std::uint32_t w, const ob::PlannerTerminationCondition &ptc)
     {
-        const Position p = positionOf(state);
         std::vector<std::pair<double, std::uint32_t>> near;
-        nearestK(p, 2 * static_cast<std::size_t>(queryConnections), near);
-        const std::uint32_t w = addVertex(p, state);
+        nearestK(vertices[w].position, 2 * static_cast<std::size_t>(queryConnections) + 1, near);
         unsigned int made = 0;
         for (const auto &[d, u] : near)
         {
-            if (made >= queryConnections || ptc())
+            if (made >= queryConnections)
                 break;
-            if (si->checkMotion(state, vertices[u].state))
+            if (u == w || hasEdge(u, w))
+                continue;
+            if (ptc())
+                return false;
+            if (si->checkMotion(vertices[w].state, vertices[u].state))
             {
                 addEdge(u, w, EdgeValidity::Valid);
                 ++made;
             }
         }
+        return true;
+    }
+
+    /** Add \a state as a vertex connected as connectQueryVertex() does. With \a mustConnect, nothing is added (NONE)
+        when no motion is valid. \a complete is false when the termination condition cut the connection short. */
+    std::uint32_t addQueryVertex(const ob::State *state, const ob::PlannerTerminationCondition &ptc,
+                                 bool mustConnect, bool &complete)
+    {
+        const Position p = positionOf(state);
+        std::vector<std::pair<double, std::uint32_t>> near;
+        nearestK(p, 2 * static_cast<std::size_t>(queryConnections), near);
+        std::vector<std::uint32_t> valid;
+        complete = true;
+        for (const auto &[d, u] : near)
+        {
+            if (valid.size() >= queryConnections)
+                break;
+            if (ptc())
+            {
+                complete = false;
+                break;
+            }
+            if (si->checkMotion(state, vertices[u].state))
+                valid.push_back(u);
+        }
+        if (valid.empty() && mustConnect)
+            return NONE;
+        const std::uint32_t w = addVertex(p, state);
+        for (const std::uint32_t u : valid)
+            addEdge(u, w, EdgeValidity::Valid);
         return w;
+    }
+
+    void resetQueryRecord()
+    {
+        queryGoal.reset();
+        haveQueryGoal = false;
+        goalStatesTaken = 0;
+        incomplete.clear();
+        for (auto *st : pendingGoalStates)
+            si->freeState(st);
+        pendingGoalStates.clear();
     }
 
     // ---- growth ------------------------------------------------------------------------------------------------
@@ -1176,7 +1228,7 @@ void srm::planners::SRM::clear()
     Impl &m = *impl_;
     m.starts.clear();
     m.goals.clear();
-    m.queryGoal = nullptr;
+    m.resetQueryRecord();
     if (m.baseDirty)
     {
         if (m.supported)
@@ -1209,7 +1261,7 @@ void srm::planners::SRM::clearQuery()
         m.isGoal[t] = 0;
     m.starts.clear();
     m.goals.clear();
-    m.queryGoal = nullptr;
+    m.resetQueryRecord();
     for (int s = 0; s < 2; ++s)
     {
         m.scanQueue[s].clear();
@@ -1243,13 +1295,14 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
 
     // The query must be the problem definition's current one: a goal or start states replaced in the same problem
     // definition (without setProblemDefinition() or clearQuery()) start a new query.
-    bool stale = m.queryGoal != nullptr && m.queryGoal != pdef_->getGoal().get();
+    bool stale = m.haveQueryGoal && (m.queryGoal.expired() || m.queryGoal.lock() != pdef_->getGoal());
     for (std::size_t i = 0; !stale && i < m.starts.size(); ++i)
         stale = i >= pdef_->getStartStateCount() ||
                 !si_->equalStates(pdef_->getStartState(static_cast<unsigned int>(i)), m.vertices[m.starts[i]].state);
     if (stale)
         clearQuery();
-    m.queryGoal = pdef_->getGoal().get();
+    m.queryGoal = pdef_->getGoal();
+    m.haveQueryGoal = true;
 
     m.objective = pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective;
     if (m.objective.get() != m.costObjective)
@@ -1262,10 +1315,16 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
     const bool mayGrow = !m.given || m.growGiven;
     // Start states become vertices, connected to their nearest vertices by checked motions (the roots of the start
     // tree when the road map grows).
+    // First finish what an earlier, interrupted solve() left: connections of query vertices, goal states not joined.
+    for (auto it = m.incomplete.begin(); it != m.incomplete.end();)
+        it = m.connectQueryVertex(*it, ptc) ? m.incomplete.erase(it) : it + 1;
     while (const ob::State *st = pis_.nextStart())
     {
-        const std::uint32_t v = m.addQueryVertex(st, ptc);
+        bool complete = true;
+        const std::uint32_t v = m.addQueryVertex(st, ptc, false, complete);
         m.starts.push_back(v);
+        if (!complete)
+            m.incomplete.push_back(v);
         if (mayGrow)
             m.addToSide(v, 0);
     }
@@ -1279,15 +1338,36 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         OMPL_ERROR("%s: Insufficient states in sampleable goal region", getName().c_str());
         return ob::PlannerStatus::INVALID_GOAL;
     }
-    auto addGoal = [&](const ob::State *st)
+    // A goal state that no motion joins to a road map that will not grow is not added (it could never be reached).
+    auto addGoal = [&](const ob::State *st, bool taken)
     {
-        const std::uint32_t v = m.addQueryVertex(st, ptc);
+        if (taken)
+            ++m.goalStatesTaken;
+        bool complete = true;
+        const std::uint32_t v = m.addQueryVertex(st, ptc, !mayGrow, complete);
+        if (v == NONE)
+        {
+            if (!complete)
+                m.pendingGoalStates.push_back(si_->cloneState(st));
+            return;
+        }
+        if (!complete)
+            m.incomplete.push_back(v);
         m.goals.push_back(v);
         m.isGoal[v] = 1;
         if (mayGrow && m.side[v] == 2)
             m.addToSide(v, 1);
     };
-    if (m.goals.empty())
+    {
+        std::vector<ob::State *> pending;
+        pending.swap(m.pendingGoalStates);
+        for (ob::State *st : pending)
+        {
+            addGoal(st, false);
+            si_->freeState(st);
+        }
+    }
+    if (m.goalStatesTaken == 0)
     {
         const ob::State *st = pis_.nextGoal(ptc);
         if (st == nullptr)
@@ -1295,14 +1375,14 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
             OMPL_ERROR("%s: Unable to find any valid goal states", getName().c_str());
             return ob::PlannerStatus::INVALID_GOAL;
         }
-        addGoal(st);
+        addGoal(st, true);
     }
-    while (pis_.haveMoreGoalStates() && m.goals.size() < goal->maxSampleCount() && !ptc())
+    while (pis_.haveMoreGoalStates() && m.goalStatesTaken < goal->maxSampleCount() && !ptc())
     {
         const ob::State *st = pis_.nextGoal();
         if (st == nullptr)
             break;
-        addGoal(st);
+        addGoal(st, true);
     }
     OMPL_DEBUG("%s: Starting with %zu vertices", getName().c_str(), m.vertexCount());
 
@@ -1335,9 +1415,9 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         vertexCount_ = m.vertexCount();
         edgeCount_ = m.liveEdges;
         // Sample more goal states while the goal region offers them.
-        if (pis_.haveMoreGoalStates() && m.goals.size() < goal->maxSampleCount())
+        if (pis_.haveMoreGoalStates() && m.goalStatesTaken < goal->maxSampleCount())
             if (const ob::State *st = pis_.nextGoal())
-                addGoal(st);
+                addGoal(st, true);
     }
     vertexCount_ = m.vertexCount();
     edgeCount_ = m.liveEdges;

@@ -38,10 +38,13 @@ namespace srm
              recorded, and clear() undoes exactly those changes, in time proportional to them: every run of
              ompl::tools::Benchmark (which calls clear() before each) starts from the given road map.
            - **standalone** (no road map given): solve() grows a road map by Alg. 1 from *virtual scans* from both
-             ends of the query: the start and goal states are roots, a virtual scan from a vertex casts rays
-             through the problem's motion validator and takes the free length of each ray as its range, and every
-             new vertex also tries one motion to the nearest vertex of the other tree (a bridge). Vertices are
-             scanned in the order the trees grew (breadth first from each root), the smaller tree first.
+             ends of the query: the start and goal states are roots of two trees; a virtual scan from a vertex casts
+             rays through the problem's motion validator and takes the free length of each ray as its range; every
+             new vertex also tries one motion to the nearest vertex of the other tree (a bridge: this is how the
+             trees meet). The smaller tree grows first, and in each tree the vertex nearest the other tree's root
+             is scanned first (greedy best-first growth). When every vertex of a tree was scanned and the trees
+             still do not meet, that tree's minimum vertex distance is halved and it is scanned again (a narrow
+             passage whose candidates all fall near existing vertices cannot stop the growth for good).
 
            The planner follows OMPL's planner contract: setProblemDefinition() clears the query; solve() takes new
            start and goal states through the planner's input states on every call; a goal that changed is never
@@ -90,8 +93,8 @@ namespace srm
                 Edge costs are lengths (or the given road map's edge cost function). Built on each call, O(|V| + |E|). */
             RoadMap getRoadMap() const;
 
-            /** \brief Length of the rays of a virtual scan [m]; 0 (default) means a tenth of the space's maximum
-                extent. */
+            /** \brief Length of the rays of a virtual scan [m]; 0 (default) means a fifth of the space's maximum
+                extent (RRTConnect's default range). */
             void setRange(double range);
             double getRange() const;
             /** \brief Rays per virtual scan. */
@@ -110,7 +113,7 @@ namespace srm
             void setQueryConnections(unsigned int k);
             unsigned int getQueryConnections() const;
             /** \brief Radius within which a vertex added by a virtual scan also tries a motion to the nearest vertex
-                of another connected component [m]; 0 (default) means the range. */
+                of another connected component [m]; 0 (default) means unlimited. */
             void setBridgeRadius(double r);
             double getBridgeRadius() const;
             /** \brief Radius of the reconnection after a lazy deletion split the road map: the two parts are joined

@@ -8,10 +8,11 @@
 // validity checker and motion validator, the same robot).
 //
 // Per query: SRM's query time (connect start and goal, A*, lazy edge checks) and RRT*'s time to its first solution,
-// measured alternately in one run; SRM's path length raw and after OMPL's PathSimplifier::simplifyMax(), and RRT*'s
+// each the median of --runs runs (default 5; SRM cleared back to the exploration's road map before each), measured
+// alternately in one run; SRM's path length raw and after OMPL's PathSimplifier::simplifyMax(), and RRT*'s
 // length after a full 1 s run. Printed: medians and interquartile ranges over the queries, and the per-query ratios.
 //
-//   build/bin/srm_vs_rrtstar [--queries N] [--fraction F] [--seed S] [--maps map1,map2,...] [--bridge R] [--csv FILE]
+//   build/bin/srm_vs_rrtstar [--queries N] [--runs N] [--fraction F] [--seed S] [--maps map1,map2,...] [--bridge R] [--csv FILE]
 //
 // --bridge R: the road map's RoadMapParams::bridgeRadius during the exploration [m] (default 2; 0 = Alg. 1 exactly,
 // a tree that lazy deletions split for good).
@@ -59,6 +60,7 @@ namespace
         double rrtTime{1.0};
         double bridgeRadius{2.0};
         double growthMargin{0.1};
+        int runs{5};
     };
 
     struct Stats
@@ -87,7 +89,7 @@ namespace
 
     int usage(const char *argv0)
     {
-        std::fprintf(stderr, "usage: %s [--queries N] [--fraction F in (0,1]] [--seed S] [--maps a,b] [--bridge R] [--csv FILE]\n",
+        std::fprintf(stderr, "usage: %s [--queries N] [--runs N] [--fraction F in (0,1]] [--seed S] [--maps a,b] [--bridge R] [--csv FILE]\n",
                      argv0);
         return 2;
     }
@@ -114,6 +116,8 @@ int main(int argc, char **argv)
                 opt.bridgeRadius = std::stod(v);
             else if (a == "--csv")
                 opt.csv = v;
+            else if (a == "--runs")
+                opt.runs = std::stoi(v);
             else if (a == "--maps")
             {
                 opt.maps.clear();
@@ -130,7 +134,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (opt.queries < 1 || !(opt.fraction > 0.0 && opt.fraction <= 1.0))
+    if (opt.queries < 1 || opt.runs < 1 || !(opt.fraction > 0.0 && opt.fraction <= 1.0))
         return usage(argv[0]);
 
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
@@ -198,40 +202,57 @@ int main(int argc, char **argv)
                 continue;
             ss->setStartAndGoalStates(start, goal);
 
-            // SRM on the exploration's road map (clear() restores it, so every query starts from the same graph).
+            // SRM on the exploration's road map (clear() restores it, so every run starts from the same graph): the
+            // median over --runs runs, as for RRT* below (a single run would time cold caches after the other planner).
             ss->setPlanner(srmPlanner);
-            srmPlanner->clear();
-            ss->getProblemDefinition()->clearSolutionPaths();
             ss->setup();  // setPlanner() un-configures the setup: configure outside the timing, for both planners
-            auto t0 = ompl::time::now();
-            // SimpleSetup::solve(double) evaluates its time limit in a thread for limits >= 1 s, which costs about a
-            // millisecond to start and join: give both planners the same thread-free condition.
-            const auto srmStatus = ss->solve(ob::timedPlannerTerminationCondition(1.0));
-            const double srmTime = seconds(t0);
+            std::vector<double> srmRuns;
+            ob::PlannerStatus srmStatus;
+            for (int r = 0; r < opt.runs; ++r)
+            {
+                srmPlanner->clear();
+                ss->getProblemDefinition()->clearSolutionPaths();
+                auto t0 = ompl::time::now();
+                // SimpleSetup::solve(double) evaluates its time limit in a thread for limits >= 1 s, which costs about
+                // a millisecond to start and join: give both planners the same thread-free condition.
+                srmStatus = ss->solve(ob::timedPlannerTerminationCondition(1.0));
+                srmRuns.push_back(seconds(t0));
+                if (srmStatus != ob::PlannerStatus::EXACT_SOLUTION)
+                    break;
+            }
             if (srmStatus != ob::PlannerStatus::EXACT_SOLUTION)
             {
                 std::fprintf(stderr, "%s: SRM found no path from (%.2f, %.2f) to (%.2f, %.2f): %s\n", name.c_str(),
                              a.x(), a.y(), b.x(), b.y(), srmStatus.asString().c_str());
                 continue;
             }
+            const double srmTime = stats(srmRuns).median;
             og::PathGeometric srmPath = ss->getSolutionPath();
             repairs += srmPlanner->getRepairCount();
             const double raw = srmPath.length();
             simplifier.simplifyMax(srmPath);
 
-            // RRT*: time to its first exact solution, then the length after a full run.
+            // RRT*: time to its first exact solution (median over --runs runs), then the length after a full run.
             ss->setPlanner(rrt);
-            rrt->clear();
             const auto pdef = ss->getProblemDefinition();
-            pdef->clearSolutionPaths();  // SimpleSetup::solve() keeps earlier solutions
             // Time to the first solution: RRT* stops as soon as its best cost satisfies the objective's threshold,
             // so an infinite threshold stops it at its first solution.
             firstObjective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
             pdef->setOptimizationObjective(firstObjective);
             ss->setup();
-            t0 = ompl::time::now();
-            const auto firstStatus = ss->solve(ob::timedPlannerTerminationCondition(opt.rrtTime));
-            const double rrtFirst = seconds(t0);
+            std::vector<double> rrtRuns;
+            ob::PlannerStatus firstStatus;
+            for (int r = 0; r < opt.runs; ++r)
+            {
+                rrt->clear();
+                pdef->clearSolutionPaths();  // SimpleSetup::solve() keeps earlier solutions
+                auto t0 = ompl::time::now();
+                firstStatus = ss->solve(ob::timedPlannerTerminationCondition(opt.rrtTime));
+                rrtRuns.push_back(seconds(t0));
+                if (firstStatus != ob::PlannerStatus::EXACT_SOLUTION)
+                    break;
+            }
+            const double rrtFirst = stats(rrtRuns).median;
             pdef->setOptimizationObjective(fullObjective);
             if (firstStatus != ob::PlannerStatus::EXACT_SOLUTION)
             {

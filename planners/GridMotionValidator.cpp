@@ -59,7 +59,7 @@ namespace srm
             traverseSegment(g, a, b,
                             [&](const Index &cell, double tEnter, double tExit)
                             {
-                                if (!checker.isCellValid(cell))
+                                if (!checker.isCellValidUnchecked(cell))
                                 {
                                     bad = tEnter;
                                     return false;

@@ -128,6 +128,13 @@ namespace srm
                                       str(robotRadius) + " m");
             specs_.clearanceComputationType = ompl::base::StateValidityCheckerSpecs::APPROXIMATE;
             specs_.hasValidDirectionComputation = false;
+            // The threshold of isCellValidUnchecked(), found with distance()'s own arithmetic so that both agree.
+            const double res = map_.geometry().resolution;
+            const double cells = robotRadius / res;
+            auto d = static_cast<std::int64_t>(std::max(0.0, std::floor(cells * cells) - 2.0));
+            while (!(std::min(std::sqrt(static_cast<double>(d)) * res, map_.distanceField().maxDistance()) >= robotRadius))
+                ++d;
+            minSquaredCells_ = d;
         }
 
         bool GridValidityChecker::isValidPosition(const Position &position) const

@@ -161,6 +161,9 @@ struct srm::planners::SRM::Impl
     std::uint32_t stamp{0};
     std::vector<HeapItem> heap;
     mutable std::vector<Entry> nearScratch;
+    std::vector<std::uint32_t> bfs[2];
+    int exhausted{0};
+    std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> reconnectPairs;
 
     // Scratch states.
     ob::State *scratchA{nullptr}, *scratchB{nullptr};
@@ -672,27 +675,27 @@ struct srm::planners::SRM::Impl
         return ok;
     }
 
-    /** Breadth-first search alternately from u and v over live edges: true when they meet; otherwise \a component
-        holds the vertices of the side that was exhausted first. */
-    bool connected(std::uint32_t u, std::uint32_t v, std::vector<std::uint32_t> &component)
+    /** Breadth-first search alternately from u and v over live edges: true when they meet. Otherwise the side that
+        was exhausted first is a whole component: inExhausted() tells its vertices (until the next search). */
+    bool connected(std::uint32_t u, std::uint32_t v)
     {
         prepareScratch();
         // seen: stamp for u's side, closed: stamp for v's side.
-        std::vector<std::uint32_t> qa{u}, qb{v};
+        bfs[0].assign(1, u);
+        bfs[1].assign(1, v);
         seen[u] = stamp;
         closed[v] = stamp;
-        std::size_t ia = 0, ib = 0;
-        while (ia < qa.size() && ib < qb.size())
+        std::size_t next[2] = {0, 0};
+        while (next[0] < bfs[0].size() && next[1] < bfs[1].size())
         {
             for (int sideIndex = 0; sideIndex < 2; ++sideIndex)
             {
-                auto &q = sideIndex == 0 ? qa : qb;
-                auto &i = sideIndex == 0 ? ia : ib;
+                auto &q = bfs[sideIndex];
                 auto &mine = sideIndex == 0 ? seen : closed;
-                auto &theirs = sideIndex == 0 ? closed : seen;
-                if (i >= q.size())
+                const auto &theirs = sideIndex == 0 ? closed : seen;
+                if (next[sideIndex] >= q.size())
                     break;
-                const std::uint32_t x = q[i++];
+                const std::uint32_t x = q[next[sideIndex]++];
                 for (const std::uint32_t id : adjacency[x])
                 {
                     const Edge &e = edges[id];
@@ -709,48 +712,54 @@ struct srm::planners::SRM::Impl
                 }
             }
         }
-        component = ia >= qa.size() ? qa : qb;
+        exhausted = next[0] >= bfs[0].size() ? 0 : 1;
         return false;
+    }
+
+    bool inExhausted(std::uint32_t x) const
+    {
+        return (exhausted == 0 ? seen[x] : closed[x]) == stamp;
     }
 
     /** After the deletion of a-b: when a and b are no longer connected, join a's and b's parts by the shortest free
         motion between a vertex of the exhausted part and another vertex, both within the reconnection radius of a
-        or b (at most RECONNECT_ATTEMPTS checks). */
+        or b (at most RECONNECT_ATTEMPTS checks, shortest first). */
     void reconnect(std::uint32_t a, std::uint32_t b, const ob::PlannerTerminationCondition &ptc)
     {
-        std::vector<std::uint32_t> part;
-        if (connected(a, b, part))
+        if (connected(a, b))
             return;
-        std::vector<std::uint8_t> inPart;  // small: only the vertices near a and b are looked up
-        std::vector<std::uint32_t> near;
+        auto &mine = bfs[0];
+        auto &others = bfs[1];
+        mine.clear();
+        others.clear();
+        const double r = reconnectRadius;
         for (const std::uint32_t end : {a, b})
         {
             const Position c = vertices[end].position;
-            const double r = reconnectRadius;
             const bg::model::box<Point> box(Point(c.x() - r, c.y() - r), Point(c.x() + r, c.y() + r));
             for (const RTree *tree : {&baseTree, &addedTree})
                 for (auto it = tree->qbegin(bgi::intersects(box)); it != tree->qend(); ++it)
                     if ((vertices[it->second].position - c).norm() <= r)
-                        near.push_back(it->second);
+                        (inExhausted(it->second) ? mine : others).push_back(it->second);
         }
-        std::sort(near.begin(), near.end());
-        near.erase(std::unique(near.begin(), near.end()), near.end());
-        std::sort(part.begin(), part.end());
-        std::vector<std::uint32_t> mine, others;
-        for (const std::uint32_t x : near)
-            (std::binary_search(part.begin(), part.end(), x) ? mine : others).push_back(x);
-        std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> pairs;
+        for (auto *list : {&mine, &others})
+        {
+            std::sort(list->begin(), list->end());
+            list->erase(std::unique(list->begin(), list->end()), list->end());
+        }
+        auto &pairs = reconnectPairs;
+        pairs.clear();
         for (const std::uint32_t x : mine)
             for (const std::uint32_t y : others)
-                pairs.emplace_back((vertices[x].position - vertices[y].position).norm(), x, y);
-        std::sort(pairs.begin(), pairs.end());
-        std::size_t tried = 0;
-        for (const auto &[d, x, y] : pairs)
+                pairs.emplace_back((vertices[x].position - vertices[y].position).squaredNorm(), x, y);
+        // Only the RECONNECT_ATTEMPTS shortest pairs are ever tried.
+        const std::size_t keep = std::min(pairs.size(), magic::RECONNECT_ATTEMPTS);
+        std::partial_sort(pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(keep), pairs.end());
+        for (std::size_t i = 0; i < keep; ++i)
         {
-            if (tried++ >= magic::RECONNECT_ATTEMPTS || ptc())
+            const auto [d, x, y] = pairs[i];
+            if (ptc())
                 break;
-            if (hasEdge(x, y))
-                continue;
             if (si->checkMotion(vertices[x].state, vertices[y].state))
             {
                 addEdge(x, y, EdgeValidity::Valid);

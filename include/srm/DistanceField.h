@@ -84,6 +84,12 @@ namespace srm
             @throw InvalidArgument when \a cell is outside the grid. */
         std::int64_t distanceSquaredCells(const Index &cell) const;
 
+        /** \brief distanceSquaredCells() without the bounds check, for inner loops: \a cell must be inside the grid. */
+        std::int64_t distanceSquaredCellsUnchecked(const Index &cell) const
+        {
+            return squared_[geometry_.linear(cell)];
+        }
+
         /** \brief The largest squared distance [cells^2] that is stored exactly: floor((maxDistance /
             resolution)^2), or kBeyond - 1 for an infinite maxDistance. */
         std::int64_t truncationSquaredCells() const

@@ -192,6 +192,16 @@ namespace srm
                 return !map_.isObstacle(cell) && map_.distance(cell) >= radius_;
             }
 
+            /** \brief isCellValid() without the bounds check and the square root (the same answer), for inner loops such
+                as GridMotionValidator's traversal: \a cell must be inside the grid. */
+            bool isCellValidUnchecked(const Index &cell) const
+            {
+                if (map_.isObstacle(cell))
+                    return false;
+                const std::int64_t d = map_.distanceField().distanceSquaredCellsUnchecked(cell);
+                return d == DistanceField::kBeyond || d >= minSquaredCells_;
+            }
+
             /** \brief Position of a state of this checker's space [m]. */
             Position position(const ompl::base::State *state) const
             {
@@ -220,6 +230,8 @@ namespace srm
             GridMap map_;
             double radius_;
             PlanarSpaceType type_;
+            /** \brief The smallest squared cell distance d with min(sqrt(d) * resolution, maxDistance) >= radius_. */
+            std::int64_t minSquaredCells_{0};
         };
     }  // namespace planners
 }  // namespace srm

@@ -277,6 +277,35 @@ TEST(GridValidityChecker, ClearanceMatchesBruteForce)
     EXPECT_LT(valid, 1900);
 }
 
+TEST(GridValidityChecker, UncheckedCellTestAgreesWithIsCellValid)
+{
+    // Radii at and between cell-centre distances (ties included), with a truncated and an untruncated field.
+    const GridGeometry g = makeGeometry(40, 30, 0.05);
+    ompl::RNG rng(11);
+    std::vector<std::uint8_t> obs(g.cellCount(), 0);
+    for (int k = 0; k < 6; ++k)
+    {
+        const int x = rng.uniformInt(0, g.width - 1), y = rng.uniformInt(0, g.height - 1);
+        fillBox(g, obs, x, y, x + rng.uniformInt(0, 4), y + rng.uniformInt(0, 4));
+    }
+    auto si = makeSpace(g);
+    for (const double maxDistance : {0.4, 2.0})
+        for (const double r : {0.0, 0.05, 0.0707106781186548, 0.1, 0.12, 0.15, 0.2, 0.35, 0.4})
+        {
+            GridValidityChecker checker(si, GridMap(g, obs, maxDistance), r);
+            int valid = 0;
+            for (int y = 0; y < g.height; ++y)
+                for (int x = 0; x < g.width; ++x)
+                {
+                    const Index c(x, y);
+                    ASSERT_EQ(checker.isCellValidUnchecked(c), checker.isCellValid(c))
+                        << "cell " << x << ", " << y << " radius " << r << " max distance " << maxDistance;
+                    valid += checker.isCellValid(c) ? 1 : 0;
+                }
+            EXPECT_GT(valid, 0) << r;
+        }
+}
+
 TEST(GridValidityChecker, SE2StatesIgnoreYaw)
 {
     const GridGeometry g = makeGeometry(40, 40);

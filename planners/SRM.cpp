@@ -32,7 +32,7 @@ namespace srm
         namespace magic
         {
             /** \brief Rays of one virtual scan. */
-            static const unsigned int RAYS_PER_SCAN = 16;
+            static const unsigned int RAYS_PER_SCAN = 8;
             /** \brief Fraction of the space's maximum extent used as ray length when no range is set. */
             static const double RANGE_FRACTION = 0.2;
             /** \brief Fraction of the range used as Alg. 1's minimum vertex distance when none is set. */
@@ -47,6 +47,10 @@ namespace srm
             static const std::size_t RECONNECT_ATTEMPTS = 20;
             /** \brief Expansions between two polls of the termination condition in a search. */
             static const unsigned int POLL_EXPANSIONS = 256;
+            /** \brief A stalled tree scans with up to this many times the rays before its minimum distance is halved. */
+            static const unsigned int MAX_RAY_SCALE = 16;
+            /** \brief Field of view of a tree's first scans, centred on the other tree's root [rad]. */
+            static const double AIMED_FIELD_OF_VIEW = M_PI;
             /** \brief Above this many goal vertices, the heuristic is the objective's costToGo() to the goal. */
             static const std::size_t MAX_HEURISTIC_GOALS = 8;
         }  // namespace magic
@@ -152,6 +156,7 @@ struct srm::planners::SRM::Impl
     std::vector<std::uint8_t> side;  // 0 start tree, 1 goal tree, 2 neither
     std::size_t sideCount[2]{0, 0};
     double minDistanceScale[2]{1.0, 1.0};
+    unsigned int rayScale[2]{1, 1};
     std::vector<std::uint32_t> sideVertices[2];
     ompl::RNG rng;
 
@@ -862,11 +867,14 @@ struct srm::planners::SRM::Impl
             return;
         if (scanQueue[s].empty())
         {
-            // Every vertex of the tree was scanned and the tree still does not reach the other: Alg. 1's minimum
-            // distance may be what stops it (a narrow passage whose candidates all fall near existing vertices).
-            // Halve it for this tree and scan the tree again, nearest the target first; the distance tends to 0,
-            // so the growth cannot stall for good.
-            minDistanceScale[s] *= 0.5;
+            // Every vertex of the tree was scanned and the tree still does not reach the other: a narrow passage that
+            // the rays miss, or whose candidates all fall near existing vertices. Scan the tree again with twice the
+            // rays (finer angles find narrow openings), up to MAX_RAY_SCALE times the rays; beyond that, halve Alg.
+            // 1's minimum distance. It tends to 0, so the growth cannot stall for good.
+            if (rayScale[s] < magic::MAX_RAY_SCALE)
+                rayScale[s] *= 2;
+            else
+                minDistanceScale[s] *= 0.5;
             for (const std::uint32_t v : sideVertices[s])
                 pushScan(v, s);
         }
@@ -876,26 +884,46 @@ struct srm::planners::SRM::Impl
         ++planner.virtualScans_;
         const Position origin = vertices[from].position;
         ob::State *originState = vertices[from].state;
-        const double offset = rng.uniform01() * 2.0 * M_PI / raysPerScan;
+        // Scans aimed at the other tree: the first scan of each vertex covers the half plane towards the other
+        // tree's root (a forward-looking sensor); once the tree stalled, scans cover the full circle.
+        const auto &target = s == 0 ? goals : starts;
+        double heading = 0.0, width = 2.0 * M_PI;
+        if (!target.empty() && minDistanceScale[s] >= 1.0 && rayScale[s] == 1)
+        {
+            const Position d = vertices[target.front()].position - origin;
+            heading = std::atan2(d.y(), d.x());
+            width = magic::AIMED_FIELD_OF_VIEW;
+        }
+        const unsigned int rays = raysPerScan * rayScale[s];
+        const double step = width / rays;
+        const double offset = heading - 0.5 * width + rng.uniform01() * step;
         std::vector<std::pair<double, std::uint32_t>> near;
-        for (unsigned int r = 0; r < raysPerScan; ++r)
+        for (unsigned int r = 0; r < rays; ++r)
         {
             if (ptc())
                 return;
             originState = vertices[from].state;  // vertices may have been reallocated
-            const double angle = offset + 2.0 * M_PI * r / raysPerScan;
+            const double angle = offset + step * r;
             setPosition(scratchA, origin + effectiveRange * Position(std::cos(angle), std::sin(angle)));
             si->enforceBounds(scratchA);
             const Position end = positionOf(scratchA);
-            // The ray's range: the free part of the motion from the vertex, by the problem's motion validator.
-            std::pair<ob::State *, double> lastValid(nullptr, 0.0);
-            double fraction = 1.0;
-            if (!si->checkMotion(originState, scratchA, lastValid))
-                fraction = std::max(0.0, lastValid.second);
-            const Position candidate = origin + rng.uniform01() * fraction * (end - origin);
+            // Alg. 1's candidate: uniform on the ray's free part [0, f] (f: where the problem's motion validator first
+            // finds the ray blocked). Drawn without computing f when possible: a point uniform on the whole ray whose
+            // motion from the vertex is free is uniform on [0, f]; otherwise f is computed and the point drawn on it.
+            // Same distribution, about half the checks on open rays.
+            Position candidate = origin + rng.uniform01() * (end - origin);
             setPosition(scratchB, candidate);
-            if (!si->isValid(scratchB))
-                continue;
+            if (!si->checkMotion(originState, scratchB))
+            {
+                std::pair<ob::State *, double> lastValid(nullptr, 0.0);
+                double fraction = 1.0;
+                if (!si->checkMotion(originState, scratchA, lastValid))
+                    fraction = std::max(0.0, lastValid.second);
+                candidate = origin + rng.uniform01() * fraction * (end - origin);
+                setPosition(scratchB, candidate);
+                if (!si->isValid(scratchB))
+                    continue;
+            }
             // Alg. 1: connect to the nearest vertex with a free motion; the scan's origin is known to be reachable.
             std::uint32_t to = NONE;
             double distance = 0.0;
@@ -918,6 +946,20 @@ struct srm::planners::SRM::Impl
             {
                 to = from;
                 distance = (candidate - origin).norm();
+            }
+            ensureComponents();
+            if (to != from && find(to) != find(from))
+            {
+                // The candidate sees a vertex of another tree (typically through the narrow passage between them):
+                // not too close to keep, but a bridge. It joins both trees, whatever Alg. 1's minimum distance says
+                // (the origin reaches it along the ray, and it reaches that vertex by a checked motion).
+                const std::uint32_t w = addVertex(candidate, nullptr);
+                addEdge(from, w, EdgeValidity::Valid);
+                addEdge(to, w, EdgeValidity::Valid);
+                addToSide(w, s);
+                if (queryConnected())
+                    return;
+                continue;
             }
             if (distance < minDistanceScale[s] * effectiveMinDistance)
                 continue;
@@ -1253,6 +1295,7 @@ void srm::planners::SRM::clear()
         m.sideVertices[s].clear();
         m.sideCount[s] = 0;
         m.minDistanceScale[s] = 1.0;
+        m.rayScale[s] = 1;
     }
     repairs_ = 0;
     virtualScans_ = 0;
@@ -1277,6 +1320,7 @@ void srm::planners::SRM::clearQuery()
         m.sideVertices[s].clear();
         m.sideCount[s] = 0;
         m.minDistanceScale[s] = 1.0;
+        m.rayScale[s] = 1;
     }
     std::fill(m.side.begin(), m.side.end(), 2);
     pis_.restart();

@@ -32,6 +32,8 @@ set_target_properties(bench_path_optimization PROPERTIES RUNTIME_OUTPUT_DIRECTOR
 # SRM vs OMPL planners with ompl::tools::Benchmark: one OMPL benchmark log per query (scripts/ompl_benchmark_db.sh).
 add_executable(srm_ompl_benchmark ompl_benchmark.cpp)
 target_link_libraries(srm_ompl_benchmark PRIVATE srm_planners srm_evaluation)
+# The public real maps of --static (optional: skipped when the folder is absent, see ../shared/maps/real/SOURCES.md).
+target_compile_definitions(srm_ompl_benchmark PRIVATE SRM_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps/real")
 srm_set_warnings(srm_ompl_benchmark)
 set_target_properties(srm_ompl_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -72,5 +74,13 @@ if(SRM_BUILD_TESTS)
         ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_bad)
     set_tests_properties(smoke_srm_ompl_benchmark_bad_option PROPERTIES WILL_FAIL TRUE)
     set_tests_properties(smoke_srm_ompl_benchmark smoke_srm_ompl_benchmark_bad_option PROPERTIES
+        LABELS benchmark-smoke TIMEOUT 300)
+    add_test(NAME smoke_srm_ompl_benchmark_static COMMAND srm_ompl_benchmark --problems grid_walls,circles,map1
+        --queries 1 --runs 1 --time 0.1 --warmup 2 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_static
+        --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_static.csv)
+    add_test(NAME smoke_srm_ompl_benchmark_static_bad_option COMMAND srm_ompl_benchmark --static --maps map1 --out
+        ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_static_bad)
+    set_tests_properties(smoke_srm_ompl_benchmark_static_bad_option PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_srm_ompl_benchmark_static smoke_srm_ompl_benchmark_static_bad_option PROPERTIES
         LABELS benchmark-smoke TIMEOUT 300)
 endif()

@@ -18,6 +18,7 @@ add_library(srm_evaluation
     ScriptedTour.cpp
     Snapshot.cpp
     Oracle.cpp
+    PlanningProblems.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedMapData.cpp
 )
 add_library(srm::evaluation ALIAS srm_evaluation)

@@ -1513,22 +1513,25 @@ void srm::planners::SRM::getPlannerData(ob::PlannerData &data) const
 {
     Planner::getPlannerData(data);
     Impl &m = *impl_;
-    // The vertices' states are the planner's own: they stay valid until clear().
+    // The vertices' states are the planner's own: they stay valid until clear(). Edges by index (no look-up of the
+    // states), both directions of every undirected edge with its cost.
+    std::vector<unsigned int> index(m.vertexCount());
     std::vector<std::uint8_t> tagged(m.vertexCount(), 0);
     for (const std::uint32_t v : m.starts)
         if (tagged[v] == 0)
         {
-            data.addStartVertex(ob::PlannerDataVertex(m.vertices[v].state));
+            index[v] = data.addStartVertex(ob::PlannerDataVertex(m.vertices[v].state));
             tagged[v] = 1;
         }
     for (const std::uint32_t v : m.goals)
         if (tagged[v] == 0)
         {
-            data.addGoalVertex(ob::PlannerDataVertex(m.vertices[v].state));
+            index[v] = data.addGoalVertex(ob::PlannerDataVertex(m.vertices[v].state));
             tagged[v] = 1;
         }
     for (std::size_t v = 0; v < m.vertexCount(); ++v)
-        data.addVertex(ob::PlannerDataVertex(m.vertices[v].state));
+        if (tagged[v] == 0)
+            index[v] = data.addVertex(ob::PlannerDataVertex(m.vertices[v].state));
     if (m.objective == nullptr)
         m.objective = pdef_ && pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective;
     if (m.objective.get() != m.costObjective)
@@ -1543,10 +1546,8 @@ void srm::planners::SRM::getPlannerData(ob::PlannerData &data) const
         if (e.validity == EdgeValidity::Invalid)
             continue;
         const ob::Cost w = m.edgeCost(id);
-        data.addEdge(ob::PlannerDataVertex(m.vertices[e.u].state), ob::PlannerDataVertex(m.vertices[e.v].state),
-                     ob::PlannerDataEdge(), w);
-        data.addEdge(ob::PlannerDataVertex(m.vertices[e.v].state), ob::PlannerDataVertex(m.vertices[e.u].state),
-                     ob::PlannerDataEdge(), w);
+        data.addEdge(index[e.u], index[e.v], ob::PlannerDataEdge(), w);
+        data.addEdge(index[e.v], index[e.u], ob::PlannerDataEdge(), w);
     }
     data.properties["lazy repairs INTEGER"] = std::to_string(repairs_.load());
     data.properties["virtual scans INTEGER"] = std::to_string(virtualScans_.load());

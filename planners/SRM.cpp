@@ -51,6 +51,8 @@ namespace srm
             static const unsigned int MAX_RAY_SCALE = 16;
             /** \brief Field of view of a tree's first scans, centred on the other tree's root [rad]. */
             static const double AIMED_FIELD_OF_VIEW = M_PI;
+            /** \brief Lazily validated searches for an approximate solution (each deletes an invalid edge). */
+            static const std::size_t APPROXIMATE_ATTEMPTS = 16;
             /** \brief Above this many goal vertices, the heuristic is the objective's costToGo() to the goal. */
             static const std::size_t MAX_HEURISTIC_GOALS = 8;
         }  // namespace magic
@@ -1017,7 +1019,9 @@ struct srm::planners::SRM::Impl
     {
         const ob::Goal *goal = planner.pdef_->getGoal().get();
         const ob::PlannerTerminationCondition never = ob::plannerNonTerminatingCondition();
-        for (std::size_t attempt = 0; attempt <= edges.size(); ++attempt)
+        // Every attempt deletes at least one invalid edge; the number of attempts is bounded, since this runs after
+        // the termination condition ended the search.
+        for (std::size_t attempt = 0; attempt < magic::APPROXIMATE_ATTEMPTS; ++attempt)
         {
             prepareScratch();
             std::uint32_t best = NONE;

@@ -11,6 +11,7 @@
 #include <iterator>
 #include <limits>
 #include <tuple>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -166,6 +167,10 @@ struct srm::planners::SRM::Impl
     std::vector<ob::Cost> g, h;
     std::vector<std::uint32_t> parent, seen, hSeen, closed;
     std::uint32_t stamp{0};
+    std::uint32_t heuristicVersion{1};  // h[v] is valid when hSeen[v] equals it (across the searches of a query)
+    // The objective is exactly PathLengthOptimizationObjective: searches add and compare the costs inline (what its
+    // combineCosts() and isCostBetterThan() do), without virtual calls.
+    bool additive{false};
     std::vector<HeapItem> heap;
     mutable std::vector<Entry> nearScratch;
     std::vector<std::uint32_t> bfs[2];
@@ -367,6 +372,7 @@ struct srm::planners::SRM::Impl
 
     void releaseAll()
     {
+        invalidateHeuristic();
         for (auto &v : vertices)
             statePool.push_back(v.state);
         vertices.clear();
@@ -428,6 +434,7 @@ struct srm::planners::SRM::Impl
     /** Undo everything since the last clear(): O(changes). */
     void undo()
     {
+        invalidateHeuristic();
         for (std::size_t v = baseVertices; v < vertices.size(); ++v)
         {
             statePool.push_back(vertices[v].state);
@@ -527,20 +534,41 @@ struct srm::planners::SRM::Impl
         if (++stamp == 0)
         {
             std::fill(seen.begin(), seen.end(), 0);
-            std::fill(hSeen.begin(), hSeen.end(), 0);
             std::fill(closed.begin(), closed.end(), 0);
             stamp = 1;
         }
         heap.clear();
     }
 
+    /** True when the objective is exactly OMPL's path length objective (not a subclass, which could override how
+        costs combine) and its costs behave as its base class defines them: addition, less is better, identity 0. */
+    bool isPlainPathLength() const
+    {
+        const ob::OptimizationObjective &o = *objective;
+        if (typeid(o) != typeid(ob::PathLengthOptimizationObjective))
+            return false;
+        return o.combineCosts(ob::Cost(1.5), ob::Cost(2.25)).value() == 3.75 &&
+               o.isCostBetterThan(ob::Cost(1.0), ob::Cost(2.0)) && !o.isCostBetterThan(ob::Cost(2.0), ob::Cost(1.0)) &&
+               !o.isCostBetterThan(ob::Cost(1.0), ob::Cost(1.0)) && o.identityCost().value() == 0.0;
+    }
+
+    /** Forget the cached heuristic values (the goal vertices, the objective or the vertices changed). */
+    void invalidateHeuristic()
+    {
+        if (++heuristicVersion == 0)
+        {
+            std::fill(hSeen.begin(), hSeen.end(), 0);
+            heuristicVersion = 1;
+        }
+    }
+
     ob::Cost heuristic(std::uint32_t v)
     {
         if (!useHeuristic)
             return objective->identityCost();
-        if (hSeen[v] == stamp)
+        if (hSeen[v] == heuristicVersion)
             return h[v];
-        hSeen[v] = stamp;
+        hSeen[v] = heuristicVersion;
         ob::Cost best = objective->infiniteCost();
         if (goals.size() > magic::MAX_HEURISTIC_GOALS)
             best = objective->costToGo(vertices[v].state, planner.pdef_->getGoal().get());
@@ -551,17 +579,37 @@ struct srm::planners::SRM::Impl
         return best;
     }
 
+    template <bool Additive>
+    bool better(const ob::Cost &a, const ob::Cost &b) const
+    {
+        if constexpr (Additive)
+            return a.value() < b.value();
+        else
+            return objective->isCostBetterThan(a, b);
+    }
+
+    template <bool Additive>
+    ob::Cost combine(const ob::Cost &a, const ob::Cost &b) const
+    {
+        if constexpr (Additive)
+            return ob::Cost(a.value() + b.value());
+        else
+            return objective->combineCosts(a, b);
+    }
+
+    template <bool Additive = false>
     void push(const ob::Cost &f, const ob::Cost &gc, std::uint32_t v)
     {
         heap.push_back(HeapItem{f, gc, v});
         std::push_heap(heap.begin(), heap.end(), [this](const HeapItem &a, const HeapItem &b)
-                       { return objective->isCostBetterThan(b.f, a.f); });
+                       { return better<Additive>(b.f, a.f); });
     }
 
+    template <bool Additive = false>
     HeapItem pop()
     {
         std::pop_heap(heap.begin(), heap.end(), [this](const HeapItem &a, const HeapItem &b)
-                      { return objective->isCostBetterThan(b.f, a.f); });
+                      { return better<Additive>(b.f, a.f); });
         HeapItem top = heap.back();
         heap.pop_back();
         return top;
@@ -579,6 +627,13 @@ struct srm::planners::SRM::Impl
         still gives a best path. */
     SearchResult search(const ob::PlannerTerminationCondition &ptc, std::vector<std::uint32_t> &path, ob::Cost &cost)
     {
+        return additive ? searchWith<true>(ptc, path, cost) : searchWith<false>(ptc, path, cost);
+    }
+
+    template <bool Additive>
+    SearchResult searchWith(const ob::PlannerTerminationCondition &ptc, std::vector<std::uint32_t> &path,
+                            ob::Cost &cost)
+    {
         prepareScratch();
         ++planner.searches_;
         for (const std::uint32_t s : starts)
@@ -586,7 +641,7 @@ struct srm::planners::SRM::Impl
             g[s] = objective->identityCost();
             parent[s] = NONE;
             seen[s] = stamp;
-            push(objective->combineCosts(g[s], heuristic(s)), g[s], s);
+            push<Additive>(combine<Additive>(g[s], heuristic(s)), g[s], s);
         }
         unsigned int polls = 0;
         while (!heap.empty())
@@ -597,9 +652,9 @@ struct srm::planners::SRM::Impl
                 if (ptc())
                     return SearchResult::Stopped;
             }
-            const HeapItem top = pop();
+            const HeapItem top = pop<Additive>();
             const std::uint32_t v = top.v;
-            if (objective->isCostBetterThan(g[v], top.g))
+            if (better<Additive>(g[v], top.g))
                 continue;  // a stale entry
             if (isGoal[v] != 0)
             {
@@ -617,13 +672,13 @@ struct srm::planners::SRM::Impl
                 if (e.validity == EdgeValidity::Invalid)
                     continue;
                 const std::uint32_t w = other(e, v);
-                const ob::Cost ng = objective->combineCosts(g[v], edgeCost(id));
-                if (seen[w] != stamp || objective->isCostBetterThan(ng, g[w]))
+                const ob::Cost ng = combine<Additive>(g[v], edgeCost(id));
+                if (seen[w] != stamp || better<Additive>(ng, g[w]))
                 {
                     seen[w] = stamp;
                     g[w] = ng;
                     parent[w] = v;
-                    push(objective->combineCosts(ng, heuristic(w)), ng, w);
+                    push<Additive>(combine<Additive>(ng, heuristic(w)), ng, w);
                 }
             }
         }
@@ -1315,6 +1370,7 @@ void srm::planners::SRM::clearQuery()
     Impl &m = *impl_;
     for (const std::uint32_t t : m.goals)
         m.isGoal[t] = 0;
+    m.invalidateHeuristic();
     m.starts.clear();
     m.goals.clear();
     m.resetQueryRecord();
@@ -1367,6 +1423,8 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         for (auto &e : m.edges)
             e.costKnown = false;
         m.costObjective = m.objective.get();
+        m.additive = m.isPlainPathLength();
+        m.invalidateHeuristic();
     }
 
     const bool mayGrow = !m.given || m.growGiven;
@@ -1411,6 +1469,7 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         if (!complete)
             m.incomplete.push_back(v);
         m.goals.push_back(v);
+        m.invalidateHeuristic();
         m.isGoal[v] = 1;
         if (mayGrow && m.side[v] == 2)
             m.addToSide(v, 1);

@@ -1154,6 +1154,38 @@ TEST(SRM, PathLengthIsOptimalOnTheRoadMap)
                            "path length, other corners");
 }
 
+TEST(SRM, PathLengthSubclassTakesTheGenericSearchWithTheSameResult)
+{
+    // The exact PathLengthOptimizationObjective is searched with inline additions; a subclass (which could override
+    // how costs combine) goes through the objective's virtual API. Both must find the same best path.
+    struct DerivedLength : ob::PathLengthOptimizationObjective
+    {
+        using ob::PathLengthOptimizationObjective::PathLengthOptimizationObjective;
+    };
+    quiet();
+    const Plane plane = discPlane();
+    const RoadMap map = smallLattice();
+    expectOptimalOnRoadMap(plane.si, map, map.vertex(0).position, map.vertex(15).position,
+                           std::make_shared<DerivedLength>(plane.si), "path length subclass");
+    double costs[2] = {0.0, 0.0};
+    int i = 0;
+    for (const ob::OptimizationObjectivePtr &obj :
+         {ob::OptimizationObjectivePtr(std::make_shared<ob::PathLengthOptimizationObjective>(plane.si)),
+          ob::OptimizationObjectivePtr(std::make_shared<DerivedLength>(plane.si))})
+    {
+        auto planner = std::make_shared<SRM>(plane.si);
+        planner->setRoadMap(map);
+        auto pdef = std::make_shared<ob::ProblemDefinition>(plane.si);
+        pdef->setStartAndGoalStates(srm::planners::toState(plane.si->getStateSpace(), map.vertex(12).position),
+                                    srm::planners::toState(plane.si->getStateSpace(), map.vertex(3).position), 1e-6);
+        pdef->setOptimizationObjective(obj);
+        planner->setProblemDefinition(pdef);
+        ASSERT_EQ(run(*planner, 60.0), ob::PlannerStatus::EXACT_SOLUTION);
+        costs[i++] = pathCost(*obj, *pdef->getSolutionPath()->as<og::PathGeometric>()).value();
+    }
+    EXPECT_DOUBLE_EQ(costs[0], costs[1]);
+}
+
 TEST(SRM, MaxMinClearanceIsOptimalOnTheRoadMap)
 {
     quiet();

@@ -48,7 +48,8 @@ namespace srm
             static const std::size_t RECONNECT_ATTEMPTS = 20;
             /** \brief Expansions between two polls of the termination condition in a search. */
             static const unsigned int POLL_EXPANSIONS = 256;
-            /** \brief A stalled tree scans with up to this many times the rays before its minimum distance is halved. */
+            /** \brief A stalled tree scans with up to this many times the rays before its minimum distance is halved.
+             */
             static const unsigned int MAX_RAY_SCALE = 16;
             /** \brief Field of view of a tree's first scans, centred on the other tree's root [rad]. */
             static const double AIMED_FIELD_OF_VIEW = M_PI;
@@ -57,7 +58,7 @@ namespace srm
             /** \brief Above this many goal vertices, the heuristic is the objective's costToGo() to the goal. */
             static const std::size_t MAX_HEURISTIC_GOALS = 8;
         }  // namespace magic
-    }  // namespace planners
+    }      // namespace planners
 }  // namespace srm
 
 namespace ob = ompl::base;
@@ -156,7 +157,7 @@ struct srm::planners::SRM::Impl
     std::vector<std::uint32_t> ufParent;
     bool ufValid{false};
     std::vector<std::pair<double, std::uint32_t>> scanQueue[2];  // min-heaps by distance to the other tree's root
-    std::vector<std::uint8_t> side;  // 0 start tree, 1 goal tree, 2 neither
+    std::vector<std::uint8_t> side;                              // 0 start tree, 1 goal tree, 2 neither
     std::size_t sideCount[2]{0, 0};
     double minDistanceScale[2]{1.0, 1.0};
     unsigned int rayScale[2]{1, 1};
@@ -574,7 +575,8 @@ struct srm::planners::SRM::Impl
             best = objective->costToGo(vertices[v].state, planner.pdef_->getGoal().get());
         else
             for (const std::uint32_t t : goals)
-                best = objective->betterCost(best, objective->motionCostHeuristic(vertices[v].state, vertices[t].state));
+                best =
+                    objective->betterCost(best, objective->motionCostHeuristic(vertices[v].state, vertices[t].state));
         h[v] = best;
         return best;
     }
@@ -601,15 +603,15 @@ struct srm::planners::SRM::Impl
     void push(const ob::Cost &f, const ob::Cost &gc, std::uint32_t v)
     {
         heap.push_back(HeapItem{f, gc, v});
-        std::push_heap(heap.begin(), heap.end(), [this](const HeapItem &a, const HeapItem &b)
-                       { return better<Additive>(b.f, a.f); });
+        std::push_heap(heap.begin(), heap.end(),
+                       [this](const HeapItem &a, const HeapItem &b) { return better<Additive>(b.f, a.f); });
     }
 
     template <bool Additive = false>
     HeapItem pop()
     {
-        std::pop_heap(heap.begin(), heap.end(), [this](const HeapItem &a, const HeapItem &b)
-                      { return better<Additive>(b.f, a.f); });
+        std::pop_heap(heap.begin(), heap.end(),
+                      [this](const HeapItem &a, const HeapItem &b) { return better<Additive>(b.f, a.f); });
         HeapItem top = heap.back();
         heap.pop_back();
         return top;
@@ -701,8 +703,7 @@ struct srm::planners::SRM::Impl
     }
 
     /** Check the path's edges that are not known valid; returns false when one was invalid (and deleted). */
-    bool validatePath(const std::vector<std::uint32_t> &path, const ob::PlannerTerminationCondition &ptc,
-                      bool &stopped)
+    bool validatePath(const std::vector<std::uint32_t> &path, const ob::PlannerTerminationCondition &ptc, bool &stopped)
     {
         stopped = false;
         bool ok = true;
@@ -858,8 +859,8 @@ struct srm::planners::SRM::Impl
 
     /** Add \a state as a vertex connected as connectQueryVertex() does. With \a mustConnect, nothing is added (NONE)
         when no motion is valid. \a complete is false when the termination condition cut the connection short. */
-    std::uint32_t addQueryVertex(const ob::State *state, const ob::PlannerTerminationCondition &ptc,
-                                 bool mustConnect, bool &complete)
+    std::uint32_t addQueryVertex(const ob::State *state, const ob::PlannerTerminationCondition &ptc, bool mustConnect,
+                                 bool &complete)
     {
         const Position p = positionOf(state);
         std::vector<std::pair<double, std::uint32_t>> near;
@@ -1134,7 +1135,8 @@ struct srm::planners::SRM::Impl
 
 // ---- the planner ---------------------------------------------------------------------------------------------------
 
-srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si) : ob::Planner(si, "SRM"), impl_(std::make_unique<Impl>(*this))
+srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si)
+  : ob::Planner(si, "SRM"), impl_(std::make_unique<Impl>(*this))
 {
     specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
     specs_.approximateSolutions = true;
@@ -1146,12 +1148,12 @@ srm::planners::SRM::SRM(const ob::SpaceInformationPtr &si) : ob::Planner(si, "SR
 
     Planner::declareParam<double>("range", this, &SRM::setRange, &SRM::getRange, "0.:0.5:100.");
     Planner::declareParam<unsigned int>("rays_per_scan", this, &SRM::setRaysPerScan, &SRM::getRaysPerScan, "4:4:720");
-    Planner::declareParam<double>("min_vertex_distance", this, &SRM::setMinVertexDistance,
-                                  &SRM::getMinVertexDistance, "0.:0.05:5.");
+    Planner::declareParam<double>("min_vertex_distance", this, &SRM::setMinVertexDistance, &SRM::getMinVertexDistance,
+                                  "0.:0.05:5.");
     Planner::declareParam<unsigned int>("max_connection_attempts", this, &SRM::setMaxConnectionAttempts,
                                         &SRM::getMaxConnectionAttempts, "1:1:100");
-    Planner::declareParam<unsigned int>("query_connections", this, &SRM::setQueryConnections,
-                                        &SRM::getQueryConnections, "1:1:50");
+    Planner::declareParam<unsigned int>("query_connections", this, &SRM::setQueryConnections, &SRM::getQueryConnections,
+                                        "1:1:50");
     Planner::declareParam<double>("bridge_radius", this, &SRM::setBridgeRadius, &SRM::getBridgeRadius, "0.:0.5:20.");
     Planner::declareParam<double>("reconnect_radius", this, &SRM::setReconnectRadius, &SRM::getReconnectRadius,
                                   "0.:0.5:20.");
@@ -1551,8 +1553,8 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         if (!exact)
             psol.setApproximate(d);
         pdef_->addSolutionPath(psol);
-        OMPL_DEBUG("%s: Solution with %zu states, cost %.3f; road map has %zu vertices", getName().c_str(),
-                   path.size(), cost.value(), m.vertexCount());
+        OMPL_DEBUG("%s: Solution with %zu states, cost %.3f; road map has %zu vertices", getName().c_str(), path.size(),
+                   cost.value(), m.vertexCount());
         return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
     }
 
@@ -1596,7 +1598,8 @@ void srm::planners::SRM::getPlannerData(ob::PlannerData &data) const
         if (tagged[v] == 0)
             index[v] = data.addVertex(ob::PlannerDataVertex(m.vertices[v].state));
     if (m.objective == nullptr)
-        m.objective = pdef_ && pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective;
+        m.objective =
+            pdef_ && pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective;
     if (m.objective.get() != m.costObjective)
     {
         for (auto &e : m.edges)

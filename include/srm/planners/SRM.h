@@ -39,12 +39,14 @@ namespace srm
              ompl::tools::Benchmark (which calls clear() before each) starts from the given road map.
            - **standalone** (no road map given): solve() grows a road map by Alg. 1 from *virtual scans* from both
              ends of the query: the start and goal states are roots of two trees; a virtual scan from a vertex casts
-             rays through the problem's motion validator and takes the free length of each ray as its range; every
-             new vertex also tries one motion to the nearest vertex of the other tree (a bridge: this is how the
-             trees meet). The smaller tree grows first, and in each tree the vertex nearest the other tree's root
-             is scanned first (greedy best-first growth). When every vertex of a tree was scanned and the trees
-             still do not meet, that tree's minimum vertex distance is halved and it is scanned again (a narrow
-             passage whose candidates all fall near existing vertices cannot stop the growth for good).
+             rays through the problem's motion validator and draws each candidate uniformly on the free part of its
+             ray. A candidate connects to its nearest vertex with a free motion and is dropped when that vertex is
+             nearer than the minimum distance, unless that vertex belongs to the other tree: then it is kept as the
+             bridge that joins the trees. Every new vertex also tries one motion to the nearest vertex of the other
+             tree. The smaller tree grows first; in each tree the vertex nearest the other tree's root is scanned first
+             (greedy best-first growth), its first scan covering the half plane towards that root. A tree whose every
+             vertex was scanned while the trees do not meet scans again with twice the rays (up to 16 times), then
+             with half the minimum distance, so that a narrow passage cannot stop the growth for good.
 
            The planner follows OMPL's planner contract: setProblemDefinition() clears the query; solve() takes new
            start and goal states through the planner's input states on every call; a goal that changed is never
@@ -90,14 +92,15 @@ namespace srm
             bool hasGivenRoadMap() const;
             /** \brief The current road map as a srm::RoadMap: the given one (with its vertex attributes) and the
                 changes of the queries since the last clear() (new vertices and edges, deletions, edges found valid).
-                Edge costs are lengths (or the given road map's edge cost function). Built on each call, O(|V| + |E|). */
+                Edge costs are lengths (or the given road map's edge cost function). Built on each call, O(|V| + |E|).
+             */
             RoadMap getRoadMap() const;
 
             /** \brief Length of the rays of a virtual scan [m]; 0 (default) means a fifth of the space's maximum
                 extent (RRTConnect's default range). */
             void setRange(double range);
             double getRange() const;
-            /** \brief Rays per virtual scan. */
+            /** \brief Rays per virtual scan (default 8). */
             void setRaysPerScan(unsigned int rays);
             unsigned int getRaysPerScan() const;
             /** \brief Alg. 1's minimum distance between a candidate and the vertex it connects to [m]; 0 (default)

@@ -12,7 +12,7 @@
 //   SRM-standalone  SRM growing its own road map from virtual scans (no exploration road map)
 //   RRTstar, RRTConnect, PRMstar, LazyPRMstar, BITstar
 // all on the same SimpleSetup (partial map, Unknown cells free, the same disc robot, validity checker and motion
-// validator). One log per experiment goes to --out DIR (written to NAME.log.tmp, then renamed to NAME.log).
+// validator). One log per experiment goes to --out DIR (written through a temporary file, then renamed to NAME.log).
 //
 // What "time" means (fairness): SRM returns at its first path, RRTstar / PRMstar / LazyPRMstar / BITstar keep
 // improving until their objective's cost threshold is met or the time runs out. So every query is run in two modes
@@ -97,6 +97,7 @@
 #include <ompl/util/RandomNumbers.h>
 #include <ompl/util/Time.h>
 
+#include "srm/Image.h"
 #include "srm/evaluation/EmbeddedMaps.h"
 #include "srm/evaluation/PlanningProblems.h"
 #include "srm/evaluation/ScriptedTour.h"
@@ -215,8 +216,8 @@ namespace
             "                      map (default %d); grid_walls has one\n"
             "  --warmup N          warm-up queries of SRM's road map, N >= 0 (default 20)\n"
             "  --real-maps DIR     folder of the real maps (default %s)\n"
-            "  --csv FILE          one row per problem and planner with the summary's numbers (written to\n"
-            "                      FILE.tmp, then renamed)\n"
+            "  --csv FILE          one row per problem and planner with the summary's numbers (written\n"
+            "                      through a temporary file, then renamed)\n"
             "  --seed, --time, --memory, --min-distance, --planners, --no-simplify, --out, --verbose: as above\n",
             argv0, STATIC_GRID_WALLS_RUNS, STATIC_REAL_RUNS, STATIC_DEFAULT_RUNS, STATIC_CIRCLES_QUERIES,
             STATIC_MAP_QUERIES, STATIC_REAL_QUERIES, SRM_SHARED_MAPS_DIR);
@@ -654,21 +655,16 @@ namespace
     bool writeLogAtomically(const VersionedBenchmark &bench, const fs::path &path)
     {
         // Benchmark::saveResultsToFile() would, on failure, write a log with a generated name into the current
-        // folder instead: write the stream ourselves, to a name that DIR/*.log does not match, then rename.
-        const fs::path tmp = path.string() + ".tmp";
+        // folder instead: write the stream ourselves, through a temporary name that DIR/*.log does not match.
+        std::ostringstream log;
+        if (!bench.saveResultsToStream(log))
+            return false;
+        try
         {
-            std::ofstream f(tmp);
-            if (!f || !bench.saveResultsToStream(f))
-                return false;
-            f.flush();
-            if (!f)
-                return false;
+            srm::writeFileAtomically(path.string(), log.str());
         }
-        std::error_code ec;
-        fs::rename(tmp, path, ec);
-        if (ec)
+        catch (const std::exception &)
         {
-            fs::remove(tmp, ec);
             return false;
         }
         return true;
@@ -869,11 +865,8 @@ namespace
 
     bool writeCsv(const std::string &path, const std::vector<ProblemSummary> &summaries, const Options &opt)
     {
-        const std::string tmp = path + ".tmp";
         {
-            std::ofstream f(tmp);
-            if (!f)
-                return false;
+            std::ostringstream f;
             auto num = [](double v) { return std::isnan(v) ? std::string() : fmt(v); };
             f << "problem,planner,queries,runs_per_query,runs,solved,success_rate,median_time_ms,q1_time_ms,"
                  "q3_time_ms,median_simplified_length_m,wall_time_per_run_ms,wall_ratio_median,wall_ratio_max,"
@@ -912,16 +905,14 @@ namespace
                         f << ",,,,,,,";
                     f << '\n';
                 }
-            f.flush();
-            if (!f)
+            try
+            {
+                srm::writeFileAtomically(path, f.str());
+            }
+            catch (const std::exception &)
+            {
                 return false;
-        }
-        std::error_code ec;
-        fs::rename(tmp, path, ec);
-        if (ec)
-        {
-            fs::remove(tmp, ec);
-            return false;
+            }
         }
         return true;
     }

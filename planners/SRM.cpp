@@ -10,6 +10,7 @@
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <string>
 #include <tuple>
 #include <typeinfo>
 #include <utility>
@@ -158,7 +159,6 @@ struct srm::planners::SRM::Impl
     bool ufValid{false};
     std::vector<std::pair<double, std::uint32_t>> scanQueue[2];  // min-heaps by distance to the other tree's root
     std::vector<std::uint8_t> side;                              // 0 start tree, 1 goal tree, 2 neither
-    std::size_t sideCount[2]{0, 0};
     double minDistanceScale[2]{1.0, 1.0};
     unsigned int rayScale[2]{1, 1};
     std::vector<std::uint32_t> sideVertices[2];
@@ -458,8 +458,9 @@ struct srm::planners::SRM::Impl
             adjacency[v].resize(baseDegree[v]);
         touchedVertices.clear();
         addedTree.clear();
-        isGoal.assign(vertices.size(), 0);
-        side.assign(vertices.size(), 2);
+        // Goal and tree vertices are all added ones: the given road map's entries are clean already.
+        isGoal.resize(vertices.size());
+        side.resize(vertices.size());
         ++epoch;
         if (epoch == 0)  // wrapped: reset the stamps
         {
@@ -539,6 +540,19 @@ struct srm::planners::SRM::Impl
             stamp = 1;
         }
         heap.clear();
+    }
+
+    /** Search with \a obj; cached edge costs and heuristic values of another objective are forgotten. */
+    void useObjective(const ob::OptimizationObjectivePtr &obj)
+    {
+        objective = obj;
+        if (objective.get() == costObjective)
+            return;
+        for (auto &e : edges)
+            e.costKnown = false;
+        costObjective = objective.get();
+        additive = isPlainPathLength();
+        invalidateHeuristic();
     }
 
     /** True when the objective is exactly OMPL's path length objective (not a subclass, which could override how
@@ -900,10 +914,24 @@ struct srm::planners::SRM::Impl
 
     // ---- growth ------------------------------------------------------------------------------------------------
 
+    /** Forget both trees (their vertices stay in the road map): O(tree vertices). */
+    void resetGrowth()
+    {
+        for (int s = 0; s < 2; ++s)
+        {
+            for (const std::uint32_t v : sideVertices[s])
+                if (v < side.size())
+                    side[v] = 2;
+            sideVertices[s].clear();
+            scanQueue[s].clear();
+            minDistanceScale[s] = 1.0;
+            rayScale[s] = 1;
+        }
+    }
+
     void addToSide(std::uint32_t v, int s)
     {
         side[v] = static_cast<std::uint8_t>(s);
-        ++sideCount[s];
         sideVertices[s].push_back(v);
         pushScan(v, s);
     }
@@ -1189,11 +1217,29 @@ bool srm::planners::SRM::hasGivenRoadMap() const
     return impl_->given != nullptr;
 }
 
+namespace
+{
+    /** \brief \a value as a finite, non-negative parameter \a name of \a planner, or an ompl::Exception naming both. */
+    double nonNegative(const std::string &planner, const char *name, double value)
+    {
+        if (!(value >= 0.0) || !std::isfinite(value))
+            throw ompl::Exception(planner,
+                                  std::string(name) + " must be finite and >= 0, got " + std::to_string(value));
+        return value;
+    }
+
+    /** \brief \a value as a positive count parameter \a name of \a planner, or an ompl::Exception. */
+    unsigned int positive(const std::string &planner, const char *name, unsigned int value)
+    {
+        if (value == 0)
+            throw ompl::Exception(planner, std::string(name) + " must be at least 1");
+        return value;
+    }
+}  // namespace
+
 void srm::planners::SRM::setRange(double range)
 {
-    if (!(range >= 0.0) || !std::isfinite(range))
-        throw ompl::Exception(getName(), "range must be finite and >= 0, got " + std::to_string(range));
-    impl_->range = range;
+    impl_->range = nonNegative(getName(), "range", range);
     setup_ = false;
 }
 double srm::planners::SRM::getRange() const
@@ -1202,9 +1248,7 @@ double srm::planners::SRM::getRange() const
 }
 void srm::planners::SRM::setRaysPerScan(unsigned int rays)
 {
-    if (rays == 0)
-        throw ompl::Exception(getName(), "rays_per_scan must be at least 1");
-    impl_->raysPerScan = rays;
+    impl_->raysPerScan = positive(getName(), "rays_per_scan", rays);
 }
 unsigned int srm::planners::SRM::getRaysPerScan() const
 {
@@ -1212,9 +1256,7 @@ unsigned int srm::planners::SRM::getRaysPerScan() const
 }
 void srm::planners::SRM::setMinVertexDistance(double d)
 {
-    if (!(d >= 0.0) || !std::isfinite(d))
-        throw ompl::Exception(getName(), "min_vertex_distance must be finite and >= 0, got " + std::to_string(d));
-    impl_->minVertexDistance = d;
+    impl_->minVertexDistance = nonNegative(getName(), "min_vertex_distance", d);
     setup_ = false;
 }
 double srm::planners::SRM::getMinVertexDistance() const
@@ -1223,9 +1265,7 @@ double srm::planners::SRM::getMinVertexDistance() const
 }
 void srm::planners::SRM::setMaxConnectionAttempts(unsigned int n)
 {
-    if (n == 0)
-        throw ompl::Exception(getName(), "max_connection_attempts must be at least 1");
-    impl_->maxConnectionAttempts = n;
+    impl_->maxConnectionAttempts = positive(getName(), "max_connection_attempts", n);
 }
 unsigned int srm::planners::SRM::getMaxConnectionAttempts() const
 {
@@ -1233,9 +1273,7 @@ unsigned int srm::planners::SRM::getMaxConnectionAttempts() const
 }
 void srm::planners::SRM::setQueryConnections(unsigned int k)
 {
-    if (k == 0)
-        throw ompl::Exception(getName(), "query_connections must be at least 1");
-    impl_->queryConnections = k;
+    impl_->queryConnections = positive(getName(), "query_connections", k);
 }
 unsigned int srm::planners::SRM::getQueryConnections() const
 {
@@ -1243,9 +1281,7 @@ unsigned int srm::planners::SRM::getQueryConnections() const
 }
 void srm::planners::SRM::setBridgeRadius(double r)
 {
-    if (!(r >= 0.0) || !std::isfinite(r))
-        throw ompl::Exception(getName(), "bridge_radius must be finite and >= 0, got " + std::to_string(r));
-    impl_->bridgeRadius = r;
+    impl_->bridgeRadius = nonNegative(getName(), "bridge_radius", r);
     setup_ = false;
 }
 double srm::planners::SRM::getBridgeRadius() const
@@ -1254,9 +1290,7 @@ double srm::planners::SRM::getBridgeRadius() const
 }
 void srm::planners::SRM::setReconnectRadius(double r)
 {
-    if (!(r >= 0.0) || !std::isfinite(r))
-        throw ompl::Exception(getName(), "reconnect_radius must be finite and >= 0, got " + std::to_string(r));
-    impl_->reconnectRadius = r;
+    impl_->reconnectRadius = nonNegative(getName(), "reconnect_radius", r);
 }
 double srm::planners::SRM::getReconnectRadius() const
 {
@@ -1350,14 +1384,7 @@ void srm::planners::SRM::clear()
     }
     else
         m.undo();
-    for (int s = 0; s < 2; ++s)
-    {
-        m.scanQueue[s].clear();
-        m.sideVertices[s].clear();
-        m.sideCount[s] = 0;
-        m.minDistanceScale[s] = 1.0;
-        m.rayScale[s] = 1;
-    }
+    m.resetGrowth();
     repairs_ = 0;
     virtualScans_ = 0;
     searches_ = 0;
@@ -1376,15 +1403,7 @@ void srm::planners::SRM::clearQuery()
     m.starts.clear();
     m.goals.clear();
     m.resetQueryRecord();
-    for (int s = 0; s < 2; ++s)
-    {
-        m.scanQueue[s].clear();
-        m.sideVertices[s].clear();
-        m.sideCount[s] = 0;
-        m.minDistanceScale[s] = 1.0;
-        m.rayScale[s] = 1;
-    }
-    std::fill(m.side.begin(), m.side.end(), 2);
+    m.resetGrowth();
     pis_.restart();
 }
 
@@ -1419,15 +1438,7 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
     m.queryGoal = pdef_->getGoal();
     m.haveQueryGoal = true;
 
-    m.objective = pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective;
-    if (m.objective.get() != m.costObjective)
-    {
-        for (auto &e : m.edges)
-            e.costKnown = false;
-        m.costObjective = m.objective.get();
-        m.additive = m.isPlainPathLength();
-        m.invalidateHeuristic();
-    }
+    m.useObjective(pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective);
 
     const bool mayGrow = !m.given || m.growGiven;
     // Start states become vertices, connected to their nearest vertices by checked motions (the roots of the start
@@ -1528,7 +1539,7 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
                 break;
         }
         // Grow the smaller tree by one virtual scan.
-        const int s = m.sideCount[0] <= m.sideCount[1] ? 0 : 1;
+        const int s = m.sideVertices[0].size() <= m.sideVertices[1].size() ? 0 : 1;
         m.growOnce(s, ptc);
         vertexCount_ = m.vertexCount();
         edgeCount_ = m.liveEdges;
@@ -1598,14 +1609,8 @@ void srm::planners::SRM::getPlannerData(ob::PlannerData &data) const
         if (tagged[v] == 0)
             index[v] = data.addVertex(ob::PlannerDataVertex(m.vertices[v].state));
     if (m.objective == nullptr)
-        m.objective =
-            pdef_ && pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective() : m.defaultObjective;
-    if (m.objective.get() != m.costObjective)
-    {
-        for (auto &e : m.edges)
-            e.costKnown = false;
-        m.costObjective = m.objective.get();
-    }
+        m.useObjective(pdef_ && pdef_->hasOptimizationObjective() ? pdef_->getOptimizationObjective()
+                                                                  : m.defaultObjective);
     for (std::uint32_t id = 0; id < m.edges.size(); ++id)
     {
         const Impl::Edge &e = m.edges[id];

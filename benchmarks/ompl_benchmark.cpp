@@ -4,7 +4,8 @@
 
 // SRM against OMPL's planners with ompl::tools::Benchmark, so that the results land in OMPL's benchmark database
 // (ompl_benchmark_statistics, Planner Arena). For each test map, the partial map and road map at a tour fraction
-// (TourRecorder, as in srm_vs_rrtstar) give a set of planning problems: queries between road-map vertices at least
+// (TourRecorder with the exploration's road-map parameters, Unchecked edges settled on the snapshot, as in
+// srm_vs_rrtstar) give a set of planning problems: queries between road-map vertices at least
 // --min-distance apart, which an 8-connected grid search on the partial map proves solvable. Each query is one
 // Benchmark experiment per objective mode, with the planners
 //   SRM             SRM on the exploration's road map (setRoadMap(); its clear(), which Benchmark calls before
@@ -99,6 +100,7 @@
 
 #include "srm/Image.h"
 #include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/Exploration.h"
 #include "srm/evaluation/PlanningProblems.h"
 #include "srm/evaluation/ScriptedTour.h"
 #include "srm/evaluation/Snapshot.h"
@@ -151,7 +153,7 @@ namespace
         bool simplify{true};
         bool verbose{false};
         double robotRadius{0.2};
-        double bridgeRadius{2.0};
+        double bridgeRadius{ev::ExplorationOptions().roadMap.bridgeRadius};
         double growthMargin{0.1};
 
         // Static problems (--static, --problems; srm::evaluation::PlanningProblems).
@@ -1272,13 +1274,19 @@ int main(int argc, char **argv)
         const ev::World world(rendered.map, rendered.labels, rendered.name, rendered.start);
         const ev::ScriptedTour tour(world);
         ev::TourRecorderOptions recorderOptions;
+        recorderOptions.roadMap = ev::ExplorationOptions().roadMap;  // as the exploration grows it
         recorderOptions.roadMap.bridgeRadius = opt.bridgeRadius;
         recorderOptions.robotRadius = opt.robotRadius;
         recorderOptions.growthMargin = opt.growthMargin;
         ev::TourRecorder recorder(world, tour, recorderOptions);
         recorder.runTo(opt.fraction);
-        const srm::RoadMap &rm = recorder.roadMap();
         const auto gridMap = srm::planners::GridMap::view(recorder.grid(), recorder.field());
+        // The Unchecked edges the partial map decides are settled, as the exploration does before each decision.
+        srm::RoadMap rm = recorder.roadMap();
+        {
+            auto probe = srm::planners::makeGridSetup(gridMap, opt.robotRadius);
+            srm::planners::settleKnownEdges(rm, recorder.grid(), *probe->getSpaceInformation());
+        }
 
         // Queries: pairs of distinct road-map vertices, valid states, at least minDistance apart, with a grid path.
         std::vector<Query> queries;

@@ -5,17 +5,25 @@
 // Side-by-side run of the paper's planner comparison (Sec. V, Table I): on snapshots of each test map, partly
 // explored along the fixed scripted tour (ScriptedTour + TourRecorder), SRM answers queries on the road map built
 // during that exploration, and RRT* plans the same queries on the same partial map (unknown cells free, the same
-// validity checker and motion validator, the same robot).
+// validity checker and motion validator, the same robot). The road map grows with the exploration's parameters
+// (ExplorationOptions::roadMap: Alg. 1 with bridging and neighbour edges), and its Unchecked edges are settled on
+// the snapshot (planners::settleKnownEdges()) before the queries, as the exploration does before each decision.
+//
+// A query is a pair of road-map vertices that are valid states, at least 3 m apart, that RRT* solves within its time
+// limit. SRM's failures on them are counted (the 'solved' column), not replaced by other queries.
 //
 // Per query: SRM's query time (connect start and goal, A*, lazy edge checks) and RRT*'s time to its first solution,
 // each the median of --runs runs (default 5; SRM cleared back to the exploration's road map before each), measured
 // alternately in one run; SRM's path length raw and after OMPL's PathSimplifier::simplifyMax(), and RRT*'s
 // length after a full 1 s run. Printed: medians and interquartile ranges over the queries, and the per-query ratios.
 //
-//   build/bin/srm_vs_rrtstar [--queries N] [--runs N] [--fraction F] [--seed S] [--maps map1,map2,...] [--bridge R] [--csv FILE]
+//   build/bin/srm_vs_rrtstar [--queries N] [--runs N] [--fraction F] [--seed S] [--maps map1,map2,...] [--bridge R]
+//                            [--neighbours R] [--no-settle] [--csv FILE]
 //
-// --bridge R: the road map's RoadMapParams::bridgeRadius during the exploration [m] (default 2; 0 = Alg. 1 exactly,
-// a tree that lazy deletions split for good).
+// --bridge R: the road map's RoadMapParams::bridgeRadius during the exploration [m] (default 2; 0 = no bridging).
+// --neighbours R: its RoadMapParams::neighbourRadius [m] (default 2.5; 0 = none; 0 with --bridge 0 = Alg. 1 exactly,
+// a tree that lazy deletions split for good). --no-settle: query the road map as grown, all edges through unknown
+// space left to lazy validation (the paper's rule).
 
 #include <algorithm>
 #include <cstdio>
@@ -36,6 +44,7 @@
 #include <ompl/util/Time.h>
 
 #include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/Exploration.h"
 #include "srm/evaluation/ScriptedTour.h"
 #include "srm/evaluation/Snapshot.h"
 #include "srm/evaluation/World.h"
@@ -58,7 +67,8 @@ namespace
         std::string csv;
         double robotRadius{0.2};
         double rrtTime{1.0};
-        double bridgeRadius{2.0};
+        srm::RoadMapParams roadMap{ev::ExplorationOptions().roadMap};
+        bool settle{true};
         double growthMargin{0.1};
         int runs{5};
     };
@@ -89,7 +99,9 @@ namespace
 
     int usage(const char *argv0)
     {
-        std::fprintf(stderr, "usage: %s [--queries N] [--runs N] [--fraction F in (0,1]] [--seed S] [--maps a,b] [--bridge R] [--csv FILE]\n",
+        std::fprintf(stderr,
+                     "usage: %s [--queries N] [--runs N] [--fraction F in (0,1]] [--seed S] [--maps a,b] [--bridge R] "
+                     "[--neighbours R] [--no-settle] [--csv FILE]\n",
                      argv0);
         return 2;
     }
@@ -101,6 +113,11 @@ int main(int argc, char **argv)
     for (int i = 1; i < argc; ++i)
     {
         const std::string a = argv[i];
+        if (a == "--no-settle")
+        {
+            opt.settle = false;
+            continue;
+        }
         if (i + 1 >= argc)
             return usage(argv[0]);
         const std::string v = argv[++i];
@@ -113,7 +130,9 @@ int main(int argc, char **argv)
             else if (a == "--seed")
                 opt.seed = static_cast<unsigned int>(std::stoul(v));
             else if (a == "--bridge")
-                opt.bridgeRadius = std::stod(v);
+                opt.roadMap.bridgeRadius = std::stod(v);
+            else if (a == "--neighbours")
+                opt.roadMap.neighbourRadius = std::stod(v);
             else if (a == "--csv")
                 opt.csv = v;
             else if (a == "--runs")
@@ -136,6 +155,15 @@ int main(int argc, char **argv)
     }
     if (opt.queries < 1 || opt.runs < 1 || !(opt.fraction > 0.0 && opt.fraction <= 1.0))
         return usage(argv[0]);
+    try
+    {
+        opt.roadMap.validate();
+    }
+    catch (const std::exception &e)
+    {
+        std::fprintf(stderr, "%s: %s\n", argv[0], e.what());
+        return 2;
+    }
 
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
     ompl::RNG::setSeed(opt.seed);
@@ -149,21 +177,22 @@ int main(int argc, char **argv)
             return 1;
         }
         csv << "map,query,srm_time_s,rrtstar_first_time_s,srm_length_raw,srm_length_shortcut,rrtstar_length_1s,"
-               "rrtstar_first_length,srm_repairs\n";
+               "rrtstar_first_length,srm_repairs,srm_solved\n";
     }
 
     std::printf("SRM query vs RRT* first solution on partly explored snapshots (tour fraction %.2f, %d queries per "
-                "map, robot radius %.2f m, road-map bridge radius %.2f m)\n\n",
-                opt.fraction, opt.queries, opt.robotRadius, opt.bridgeRadius);
-    std::printf("%-5s %6s %8s | %12s %14s %10s | %10s %10s %11s %9s | %s\n", "map", "G |V|", "solved", "SRM [ms]",
-                "RRT* 1st [ms]", "ratio", "SRM raw", "SRM short", "RRT* 1s [m]", "len ratio", "repairs");
+                "map, robot radius %.2f m, road-map bridge radius %.2f m, neighbour radius %.2f m, edges %s)\n\n",
+                opt.fraction, opt.queries, opt.robotRadius, opt.roadMap.bridgeRadius, opt.roadMap.neighbourRadius,
+                opt.settle ? "settled on the snapshot" : "all lazy");
+    std::printf("%-5s %6s %6s %8s | %12s %14s %10s | %10s %10s %11s %9s | %s\n", "map", "G |V|", "settled", "solved",
+                "SRM [ms]", "RRT* 1st [ms]", "ratio", "SRM raw", "SRM short", "RRT* 1s [m]", "len ratio", "repairs");
     for (const auto &name : opt.maps)
     {
         const auto rendered = ev::renderEmbeddedMap(name, 0.05);
         const ev::World world(rendered.map, rendered.labels, rendered.name, rendered.start);
         const ev::ScriptedTour tour(world);
         ev::TourRecorderOptions recorderOptions;
-        recorderOptions.roadMap.bridgeRadius = opt.bridgeRadius;
+        recorderOptions.roadMap = opt.roadMap;
         // The road map grows with a 0.1 m safety margin on the robot radius: range noise later thickens walls by
         // about a cell, which would otherwise invalidate vertices placed at the end of beams.
         recorderOptions.robotRadius = opt.robotRadius;
@@ -177,7 +206,11 @@ int main(int argc, char **argv)
         const auto space = ss->getStateSpace();
         auto srmPlanner = std::make_shared<srm::planners::SRM>(si);
         srmPlanner->setReconnectRadius(2.0);  // as the exploration uses it
-        srmPlanner->setRoadMap(recorder.roadMap());
+        srm::RoadMap roadMap = recorder.roadMap();
+        srm::planners::SettledEdges settled;
+        if (opt.settle)
+            settled = srm::planners::settleKnownEdges(roadMap, recorder.grid(), *si);
+        srmPlanner->setRoadMap(roadMap);
         auto rrt = std::make_shared<og::RRTstar>(si);
         og::PathSimplifier simplifier(si);
         auto firstObjective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
@@ -185,12 +218,12 @@ int main(int argc, char **argv)
         ss->setOptimizationObjective(fullObjective);
 
         // Queries: pairs of road-map vertices that are valid states, at least 3 m apart (as exploration targets).
-        const auto &rm = recorder.roadMap();
+        const auto &rm = roadMap;
         ompl::RNG rng(opt.seed * 7919u + 13u);
         std::vector<double> tSrm, tRrt, ratio, lenRaw, lenShort, lenRrt, lenRatio;
         std::size_t repairs = 0;
-        int solved = 0, attempts = 0;
-        while (static_cast<int>(tSrm.size()) < opt.queries && attempts < 50 * opt.queries)
+        int solved = 0, queries = 0, attempts = 0;
+        while (queries < opt.queries && attempts < 50 * opt.queries)
         {
             ++attempts;
             const auto a = rm.vertex(static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(rm.vertexCount()) - 1))).position;
@@ -220,15 +253,13 @@ int main(int argc, char **argv)
                 if (srmStatus != ob::PlannerStatus::EXACT_SOLUTION)
                     break;
             }
-            if (srmStatus != ob::PlannerStatus::EXACT_SOLUTION)
-            {
-                std::fprintf(stderr, "%s: SRM found no path from (%.2f, %.2f) to (%.2f, %.2f): %s\n", name.c_str(),
-                             a.x(), a.y(), b.x(), b.y(), srmStatus.asString().c_str());
-                continue;
-            }
+            const bool srmSolved = srmStatus == ob::PlannerStatus::EXACT_SOLUTION;
             const double srmTime = stats(srmRuns).median;
-            og::PathGeometric srmPath = ss->getSolutionPath();
+            og::PathGeometric srmPath(si);
+            if (srmSolved)
+                srmPath = ss->getSolutionPath();
             repairs += srmPlanner->getRepairCount();
+            const std::size_t queryRepairs = srmPlanner->getRepairCount();
             const double raw = srmPath.length();
             simplifier.simplifyMax(srmPath);
 
@@ -267,6 +298,17 @@ int main(int argc, char **argv)
                 continue;
             const double rrtLength = ss->getSolutionPath().length();
 
+            // A query of the sample (RRT* solves it): SRM's failures count, they are not replaced.
+            ++queries;
+            if (!srmSolved)
+            {
+                std::fprintf(stderr, "%s: SRM found no path from (%.2f, %.2f) to (%.2f, %.2f): %s\n", name.c_str(),
+                             a.x(), a.y(), b.x(), b.y(), srmStatus.asString().c_str());
+                if (csv)
+                    csv << name << ',' << queries << ",,," << rrtFirst << ",,," << rrtLength << ',' << rrtFirstLength
+                        << ',' << queryRepairs << ",0\n";
+                continue;
+            }
             ++solved;
             tSrm.push_back(srmTime * 1e3);
             tRrt.push_back(rrtFirst * 1e3);
@@ -276,15 +318,15 @@ int main(int argc, char **argv)
             lenRrt.push_back(rrtLength);
             lenRatio.push_back(srmPath.length() / rrtLength);
             if (csv)
-                csv << name << ',' << tSrm.size() << ',' << srmTime << ',' << rrtFirst << ',' << raw << ','
-                    << srmPath.length() << ',' << rrtLength << ',' << rrtFirstLength << ','
-                    << srmPlanner->getRepairCount() << '\n';
+                csv << name << ',' << queries << ',' << srmTime << ',' << rrtFirst << ',' << raw << ','
+                    << srmPath.length() << ',' << rrtLength << ',' << rrtFirstLength << ',' << queryRepairs << ",1\n";
         }
         const auto s1 = stats(tSrm), s2 = stats(tRrt), s3 = stats(ratio), s4 = stats(lenRaw), s5 = stats(lenShort),
                    s6 = stats(lenRrt), s7 = stats(lenRatio);
-        std::printf("%-5s %6zu %4d/%-3d | %5.2f [%4.2f,%4.2f] %6.1f [%5.1f,%5.1f] %5.0fx [%3.0f,%3.0f] | %5.1f %10.1f %11.1f "
+        std::printf("%-5s %6zu %3zu/%-3zu %4d/%-3d | %5.2f [%4.2f,%4.2f] %6.1f [%5.1f,%5.1f] %5.0fx [%3.0f,%3.0f] | %5.1f %10.1f %11.1f "
                     "%5.3f [%4.3f,%4.3f] | %zu\n",
-                    name.c_str(), rm.vertexCount(), solved, static_cast<int>(tSrm.size()), s1.median, s1.q1, s1.q3,
+                    name.c_str(), rm.vertexCount(), settled.invalid, settled.invalid + settled.valid + settled.unchecked,
+                    solved, queries, s1.median, s1.q1, s1.q3,
                     s2.median, s2.q1, s2.q3, s3.median, s3.q1, s3.q3, s4.median, s5.median, s6.median, s7.median, s7.q1,
                     s7.q3, repairs);
     }
@@ -298,7 +340,8 @@ int main(int argc, char **argv)
         }
     }
     std::printf("\nmedians [first quartile, third quartile]; 'ratio' is RRT* first-solution time / SRM query time per "
-                "query; 'len ratio' is SRM after shortcutting / RRT* after %.1f s\n",
+                "query SRM solved; 'len ratio' is SRM after shortcutting / RRT* after %.1f s; 'settled' is the Unchecked "
+                "edges found blocked on the snapshot / all Unchecked; 'solved' is SRM's exact solutions / queries\n",
                 opt.rrtTime);
     return 0;
 }

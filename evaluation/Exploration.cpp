@@ -753,32 +753,8 @@ namespace srm
                 seems near only when a known way leads there. */
             void settleKnownEdges()
             {
-                const auto si = planSetup->getSpaceInformation();
-                const GridGeometry &g = grid.geometry();
-                ob::ScopedState<> a(planSetup->getStateSpace()), b(planSetup->getStateSpace());
-                for (const auto &[u, v] : roadMap.edges())
-                {
-                    const RoadMapEdge *e = roadMap.edge(u, v);
-                    if (e->validity != EdgeValidity::Unchecked)
-                        continue;
-                    const Position pu = roadMap.vertex(u).position, pv = roadMap.vertex(v).position;
-                    bool known = true;
-                    traverseSegment(g, pu, pv,
-                                    [&](const Index &c, double, double)
-                                    {
-                                        known = grid.state(c) != CellState::Unknown;
-                                        return known;
-                                    });
-                    planners::toState(*planSetup->getStateSpace(), pu, 0.0, a.get());
-                    planners::toState(*planSetup->getStateSpace(), pv, 0.0, b.get());
-                    if (!si->checkMotion(a.get(), b.get()))
-                    {
-                        roadMap.addEdge(u, v, EdgeValidity::Invalid);
-                        ++result.metrics.edgesInvalidated;
-                    }
-                    else if (known)
-                        roadMap.edge(u, v)->validity = EdgeValidity::Valid;
-                }
+                result.metrics.edgesInvalidated +=
+                    planners::settleKnownEdges(roadMap, grid, *planSetup->getSpaceInformation()).invalid;
             }
 
             // ---- planning -------------------------------------------------------------------------------------

@@ -18,6 +18,7 @@
 
 #include "srm/Exceptions.h"
 #include "srm/MapIO.h"
+#include "srm/RayTracing.h"
 #include "srm/planners/GridMotionValidator.h"
 
 namespace srm
@@ -213,6 +214,44 @@ namespace srm
             return countInvalid(
                 path, map.geometry(), [&map](const Index &c) { return map.isObstacle(c); }, robotRadius, tolerance,
                 step);
+        }
+
+        SettledEdges settleKnownEdges(RoadMap &roadMap, const OccupancyGrid &grid, const ompl::base::SpaceInformation &si)
+        {
+            SettledEdges out;
+            const GridGeometry &g = grid.geometry();
+            const auto &space = *si.getStateSpace();
+            ompl::base::ScopedState<> a(si.getStateSpace()), b(si.getStateSpace());
+            for (const auto &[u, v] : roadMap.edges())
+            {
+                RoadMapEdge *e = roadMap.edge(u, v);
+                if (e->validity != EdgeValidity::Unchecked)
+                    continue;
+                const Position pu = roadMap.vertex(u).position, pv = roadMap.vertex(v).position;
+                toState(space, pu, 0.0, a.get());
+                toState(space, pv, 0.0, b.get());
+                if (!si.checkMotion(a.get(), b.get()))
+                {
+                    roadMap.addEdge(u, v, EdgeValidity::Invalid);  // through addEdge(): components change
+                    ++out.invalid;
+                    continue;
+                }
+                bool known = true;
+                traverseSegment(g, pu, pv,
+                                [&](const Index &c, double, double)
+                                {
+                                    known = grid.state(c) != CellState::Unknown;
+                                    return known;
+                                });
+                if (known)
+                {
+                    e->validity = EdgeValidity::Valid;
+                    ++out.valid;
+                }
+                else
+                    ++out.unchecked;
+            }
+            return out;
         }
     }  // namespace planners
 }  // namespace srm

@@ -175,8 +175,8 @@ struct srm::planners::SRM::Impl
     std::vector<HeapItem> heap;
     mutable std::vector<Entry> nearScratch;
     std::vector<std::uint32_t> bfs[2];
-    int exhausted{0};
     std::vector<std::tuple<double, std::uint32_t, std::uint32_t>> reconnectPairs;
+    std::vector<std::pair<double, std::uint32_t>> queryNear;
 
     // Scratch states.
     ob::State *scratchA{nullptr}, *scratchB{nullptr};
@@ -432,6 +432,7 @@ struct srm::planners::SRM::Impl
         costObjective = nullptr;
     }
 
+
     /** Undo everything since the last clear(): O(changes). */
     void undo()
     {
@@ -585,6 +586,16 @@ struct srm::planners::SRM::Impl
             return h[v];
         hSeen[v] = heuristicVersion;
         ob::Cost best = objective->infiniteCost();
+        if (additive && !se2 && goals.size() <= magic::MAX_HEURISTIC_GOALS)
+        {
+            // Path length on a real vector space: motionCostHeuristic() is the distance, computed here from the
+            // positions without the virtual calls (a lower bound of it when the space has more than two dimensions).
+            double d = std::numeric_limits<double>::infinity();
+            for (const std::uint32_t t : goals)
+                d = std::min(d, (vertices[v].position - vertices[t].position).norm());
+            h[v] = ob::Cost(d);
+            return h[v];
+        }
         if (goals.size() > magic::MAX_HEURISTIC_GOALS)
             best = objective->costToGo(vertices[v].state, planner.pdef_->getGoal().get());
         else
@@ -752,26 +763,32 @@ struct srm::planners::SRM::Impl
         return ok;
     }
 
-    /** Breadth-first search alternately from u and v over live edges: true when they meet. Otherwise the side that
-        was exhausted first is a whole component: inExhausted() tells its vertices (until the next search). */
-    bool connected(std::uint32_t u, std::uint32_t v)
+    /** Breadth-first searches from a and from b over live edges, inside the balls of radius \a r around a and b:
+        true when they meet. Otherwise, seen marks the vertices reached from a and closed those reached from b (until
+        the next search). */
+    bool locallyConnected(std::uint32_t a, std::uint32_t b, double r)
     {
         prepareScratch();
-        // seen: stamp for u's side, closed: stamp for v's side.
-        bfs[0].assign(1, u);
-        bfs[1].assign(1, v);
-        seen[u] = stamp;
-        closed[v] = stamp;
-        std::size_t next[2] = {0, 0};
-        while (next[0] < bfs[0].size() && next[1] < bfs[1].size())
+        const Position pa = vertices[a].position, pb = vertices[b].position;
+        const double r2 = r * r;
+        auto inside = [&](std::uint32_t x)
         {
+            const Position &p = vertices[x].position;
+            return (p - pa).squaredNorm() <= r2 || (p - pb).squaredNorm() <= r2;
+        };
+        bfs[0].assign(1, a);
+        bfs[1].assign(1, b);
+        seen[a] = stamp;
+        closed[b] = stamp;
+        std::size_t next[2] = {0, 0};
+        while (next[0] < bfs[0].size() || next[1] < bfs[1].size())
             for (int sideIndex = 0; sideIndex < 2; ++sideIndex)
             {
                 auto &q = bfs[sideIndex];
+                if (next[sideIndex] >= q.size())
+                    continue;
                 auto &mine = sideIndex == 0 ? seen : closed;
                 const auto &theirs = sideIndex == 0 ? closed : seen;
-                if (next[sideIndex] >= q.size())
-                    break;
                 const std::uint32_t x = q[next[sideIndex]++];
                 for (const std::uint32_t id : adjacency[x])
                 {
@@ -781,60 +798,41 @@ struct srm::planners::SRM::Impl
                     const std::uint32_t w = other(e, x);
                     if (theirs[w] == stamp)
                         return true;
-                    if (mine[w] != stamp)
+                    if (mine[w] != stamp && inside(w))
                     {
                         mine[w] = stamp;
                         q.push_back(w);
                     }
                 }
             }
-        }
-        exhausted = next[0] >= bfs[0].size() ? 0 : 1;
         return false;
     }
 
-    bool inExhausted(std::uint32_t x) const
-    {
-        return (exhausted == 0 ? seen[x] : closed[x]) == stamp;
-    }
-
-    /** After the deletion of a-b: when a and b are no longer connected, join a's and b's parts by the shortest free
-        motion between a vertex of the exhausted part and another vertex, both within the reconnection radius of a
-        or b (at most RECONNECT_ATTEMPTS checks, shortest first). */
+    /** After the deletion of a-b: when no path of live edges joins a and b inside the balls of radius
+        reconnectRadius around them, join the part reached from a to the part reached from b by the shortest free
+        motion between them (at most RECONNECT_ATTEMPTS checks, shortest first). Whether the deletion split the road
+        map or only made a detour, the cost stays local: O(vertices in the two balls). */
     void reconnect(std::uint32_t a, std::uint32_t b, const ob::PlannerTerminationCondition &ptc)
     {
-        if (connected(a, b))
+        if (locallyConnected(a, b, reconnectRadius))
             return;
-        auto &mine = bfs[0];
-        auto &others = bfs[1];
-        mine.clear();
-        others.clear();
-        const double r = reconnectRadius;
-        for (const std::uint32_t end : {a, b})
-        {
-            const Position c = vertices[end].position;
-            const bg::model::box<Point> box(Point(c.x() - r, c.y() - r), Point(c.x() + r, c.y() + r));
-            for (const RTree *tree : {&baseTree, &addedTree})
-                for (auto it = tree->qbegin(bgi::intersects(box)); it != tree->qend(); ++it)
-                    if ((vertices[it->second].position - c).norm() <= r)
-                        (inExhausted(it->second) ? mine : others).push_back(it->second);
-        }
-        for (auto *list : {&mine, &others})
-        {
-            std::sort(list->begin(), list->end());
-            list->erase(std::unique(list->begin(), list->end()), list->end());
-        }
+        // bfs[0]: reached from a, bfs[1]: reached from b (each vertex on one side only).
+        const auto &fromA = bfs[0];
+        const auto &fromB = bfs[1];
         auto &pairs = reconnectPairs;
         pairs.clear();
-        for (const std::uint32_t x : mine)
-            for (const std::uint32_t y : others)
-                pairs.emplace_back((vertices[x].position - vertices[y].position).squaredNorm(), x, y);
-        // Only the RECONNECT_ATTEMPTS shortest pairs are ever tried.
-        const std::size_t keep = std::min(pairs.size(), magic::RECONNECT_ATTEMPTS);
-        std::partial_sort(pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(keep), pairs.end());
-        for (std::size_t i = 0; i < keep; ++i)
+        for (const std::uint32_t x : fromA)
+            for (const std::uint32_t y : fromB)
+                if (!(x == a && y == b))
+                    pairs.emplace_back((vertices[x].position - vertices[y].position).squaredNorm(), x, y);
+        // Shortest first, by a linear scan per attempt: the first pair is usually free, so sorting would cost more.
+        for (std::size_t i = 0; i < magic::RECONNECT_ATTEMPTS && !pairs.empty(); ++i)
         {
-            const auto [d, x, y] = pairs[i];
+            const auto best = std::min_element(pairs.begin(), pairs.end(), [](const auto &p, const auto &q)
+                                               { return std::get<0>(p) < std::get<0>(q); });
+            const auto [d, x, y] = *best;
+            *best = pairs.back();
+            pairs.pop_back();
             if (ptc())
                 break;
             if (si->checkMotion(vertices[x].state, vertices[y].state))
@@ -871,34 +869,72 @@ struct srm::planners::SRM::Impl
         return true;
     }
 
-    /** Add \a state as a vertex connected as connectQueryVertex() does. With \a mustConnect, nothing is added (NONE)
-        when no motion is valid. \a complete is false when the termination condition cut the connection short. */
+    /** Add \a state as a vertex joined to its nearest vertices (of the 2 queryConnections nearest): to the nearest one
+        with a checked free motion, and to the next queryConnections - 1 by unchecked edges that the searches validate
+        lazily, as the road map's own edges (most are never on a path: checking them all would double a query's
+        motion checks). With \a mustConnect, nothing is added (NONE) when no motion is valid. \a complete is false
+        when the termination condition cut the connection short. */
     std::uint32_t addQueryVertex(const ob::State *state, const ob::PlannerTerminationCondition &ptc, bool mustConnect,
                                  bool &complete)
     {
         const Position p = positionOf(state);
-        std::vector<std::pair<double, std::uint32_t>> near;
-        nearestK(p, 2 * static_cast<std::size_t>(queryConnections), near);
-        std::vector<std::uint32_t> valid;
+        auto &near = queryNear;
+        // The queryConnections nearest first (the nearest is usually free); more only when they do not suffice.
+        const std::size_t k = queryConnections;
+        nearestK(p, k, near);
+        std::uint32_t checked = NONE;
+        std::size_t checkedAt = 0;
         complete = true;
-        for (const auto &[d, u] : near)
+        for (std::size_t i = 0; i < 2 * k; ++i)
         {
-            if (valid.size() >= queryConnections)
-                break;
+            if (i == near.size())
+            {
+                if (near.size() < k || i >= 2 * k)
+                    break;  // the road map has no more vertices, or none of the 2k nearest is free
+                nearestK(p, 2 * k, near);
+                if (i == near.size())
+                    break;
+            }
             if (ptc())
             {
                 complete = false;
                 break;
             }
-            if (si->checkMotion(state, vertices[u].state))
-                valid.push_back(u);
+            if (si->checkMotion(state, vertices[near[i].second].state))
+            {
+                checked = near[i].second;
+                checkedAt = i;
+                break;
+            }
         }
-        if (valid.empty() && mustConnect)
+        if (checked == NONE && mustConnect)
             return NONE;
+        if (checked != NONE && checkedAt + k > near.size() && near.size() >= k)
+            nearestK(p, std::min(2 * k, checkedAt + k), near);  // room for the lazy ones after the checked one
         const std::uint32_t w = addVertex(p, state);
-        for (const std::uint32_t u : valid)
-            addEdge(u, w, EdgeValidity::Valid);
+        if (checked != NONE)
+        {
+            addEdge(checked, w, EdgeValidity::Valid);
+            for (std::size_t i = checkedAt + 1; i < near.size() && i < checkedAt + k; ++i)
+                addEdge(near[i].second, w, EdgeValidity::Unchecked);
+        }
         return w;
+    }
+
+    /** The straight motion from each start to the new goal vertex \a t, when it is free, as a checked edge: a query
+        whose ends see each other is answered by one motion check and a two-vertex search (only while there are at
+        most MAX_HEURISTIC_GOALS starts). */
+    void connectDirectly(std::uint32_t t, const ob::PlannerTerminationCondition &ptc)
+    {
+        if (starts.size() > magic::MAX_HEURISTIC_GOALS)
+            return;
+        for (const std::uint32_t s : starts)
+        {
+            if (s == t || hasEdge(s, t) || ptc())
+                continue;
+            if (si->checkMotion(vertices[s].state, vertices[t].state))
+                addEdge(s, t, EdgeValidity::Valid);
+        }
     }
 
     void resetQueryRecord()
@@ -1484,6 +1520,7 @@ ob::PlannerStatus srm::planners::SRM::solve(const ob::PlannerTerminationConditio
         m.goals.push_back(v);
         m.invalidateHeuristic();
         m.isGoal[v] = 1;
+        m.connectDirectly(v, ptc);
         if (mayGrow && m.side[v] == 2)
             m.addToSide(v, 1);
     };

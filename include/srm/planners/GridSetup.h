@@ -18,6 +18,7 @@
 
 #include "srm/DistanceField.h"
 #include "srm/OccupancyGrid.h"
+#include "srm/RoadMap.h"
 #include "srm/Types.h"
 #include "srm/planners/FootprintValidityChecker.h"
 #include "srm/planners/GridValidityChecker.h"
@@ -104,6 +105,29 @@ namespace srm
             not its distance field). */
         std::size_t countInvalidPathSamples(const ompl::geometric::PathGeometric &path, const GridMap &map,
                                             double robotRadius, double tolerance, double step = 0.01);
+
+        /** \brief What settleKnownEdges() decided. */
+        struct SettledEdges
+        {
+            /** \brief Unchecked edges found blocked, now Invalid. */
+            std::size_t invalid{0};
+            /** \brief Unchecked edges through known cells only and free, now Valid. */
+            std::size_t valid{0};
+            /** \brief Unchecked edges that cross Unknown cells and are free so far: they stay Unchecked. */
+            std::size_t unchecked{0};
+        };
+
+        /** \brief Settle the Unchecked edges of a road map that the partial map now decides, before planning on it.
+
+            Edges are added through space still Unknown and assumed free (Alg. 1); as the map fills in, some turn out
+            blocked. Lazy validation finds them one failed query at a time, and each costs the query a deletion, a
+            reconnection and a second search. This checks each Unchecked edge once with \a si's motion validator:
+            blocked -> Invalid (kept as an Invalid edge, which searches skip and which no longer joins components); free and through cells that are
+            all known (Free or Occupied) in \a grid -> Valid, a fact that cannot change while those cells do not;
+            otherwise it stays Unchecked. Valid and Invalid edges are not looked at. O(Unchecked edges x their
+            length in cells). @throw InvalidArgument when \a si's space is not planar. */
+        SettledEdges settleKnownEdges(RoadMap &roadMap, const OccupancyGrid &grid,
+                                      const ompl::base::SpaceInformation &si);
     }  // namespace planners
 }  // namespace srm
 

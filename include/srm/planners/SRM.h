@@ -30,7 +30,10 @@ namespace srm
            [0, range of that ray] becomes a candidate vertex; it connects to the nearest vertex reachable by a
            collision-free straight motion, and is dropped when that vertex is nearer than a minimum distance.
            Edges are validated lazily: the edges of a found path that were never checked are checked with the
-           problem's motion validator, invalid ones are deleted and the search repeats.
+           problem's motion validator, invalid ones are deleted (and, with a reconnection radius, the road map is
+           rejoined locally around them) and the search repeats. A start or goal state joins its nearest vertex by
+           a checked motion and its next nearest by lazy edges; each start also gets the straight motion to each
+           goal when it is free.
 
            The planner works in two ways:
            - **given a road map** (setRoadMap()), e.g. one built during an exploration: it answers queries on it.
@@ -111,17 +114,20 @@ namespace srm
                 is known to be free). */
             void setMaxConnectionAttempts(unsigned int n);
             unsigned int getMaxConnectionAttempts() const;
-            /** \brief Number of nearest road-map vertices a start or goal state tries to connect to (all valid
-                ones among them are connected). */
+            /** \brief Number of road-map vertices a start or goal state connects to (default 5): the nearest one
+                with a free motion (checked), and the next ones by unchecked edges that the searches validate lazily.
+                Each start also gets the straight motion to each goal when it is free. */
             void setQueryConnections(unsigned int k);
             unsigned int getQueryConnections() const;
             /** \brief Radius within which a vertex added by a virtual scan also tries a motion to the nearest vertex
                 of another connected component [m]; 0 (default) means unlimited. */
             void setBridgeRadius(double r);
             double getBridgeRadius() const;
-            /** \brief Radius of the reconnection after a lazy deletion split the road map: the two parts are joined
-                by the shortest free motion between vertices within this distance of the deleted edge's ends [m];
-                0 (default) turns it off (the paper's rule: delete and search again). */
+            /** \brief Radius of the reconnection after a lazy deletion [m]: unless the deleted edge's ends are still
+                joined by live edges inside the discs of this radius around them, the parts reached from either end
+                inside the discs are joined by the shortest free motion between them (a split road map is rejoined,
+                a long detour gets a short cut); 0 (default) turns it off (the paper's rule: delete and search
+                again). */
             void setReconnectRadius(double r);
             double getReconnectRadius() const;
             /** \brief Whether solve() may grow a given road map by virtual scans (standalone mode always grows). */

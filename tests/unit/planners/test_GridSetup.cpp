@@ -253,3 +253,49 @@ TEST(GridSetup, IndependentCheckCountsSamplesNearObstacles)
     EXPECT_THROW(countInvalidPathSamples(path, truth, 0.15, 0.0, 0.0), srm::InvalidArgument);
     EXPECT_THROW(countInvalidPathSamples(path, truth, -0.15, 0.0), srm::InvalidArgument);
 }
+
+TEST(GridSetup, SettleKnownEdgesDecidesWhatTheMapKnows)
+{
+    // 2 m x 2 m at 0.05 m: the lower half known (Free, with a wall at x in [1.0, 1.05) up to y = 0.8), the upper half
+    // Unknown.
+    GridGeometry g;
+    g.resolution = 0.05;
+    g.width = 40;
+    g.height = 40;
+    srm::OccupancyGrid grid(g);
+    for (int y = 0; y < 20; ++y)
+        for (int x = 0; x < 40; ++x)
+            grid.setLogOdds(Index(x, y), srm::logOdds(x == 20 && y < 16 ? 0.9 : 0.1));
+    srm::DistanceField field(g, 2.0);
+    field.compute([&grid](const Index &c) { return grid.state(c) == srm::CellState::Occupied; });
+    auto ss = makeGridSetup(grid, field, 0.1);
+    const auto &si = *ss->getSpaceInformation();
+
+    srm::RoadMap roadMap;
+    const std::size_t a = roadMap.addVertex(Position(0.3, 0.3)), b = roadMap.addVertex(Position(0.7, 0.3)),
+                      c = roadMap.addVertex(Position(1.5, 0.3)), d = roadMap.addVertex(Position(0.3, 1.6)),
+                      e = roadMap.addVertex(Position(1.5, 0.6)), f = roadMap.addVertex(Position(0.7, 0.5));
+    roadMap.addEdge(a, b);                                // known Free: Valid
+    roadMap.addEdge(b, c);                                // through the wall: Invalid
+    roadMap.addEdge(a, d);                                // into the Unknown half, free: stays Unchecked
+    roadMap.addEdge(b, e, srm::EdgeValidity::Valid);      // through the wall, but Valid: not looked at
+    roadMap.addEdge(b, f, srm::EdgeValidity::Invalid);    // Invalid stays Invalid
+    const SettledEdges settled = settleKnownEdges(roadMap, grid, si);
+    EXPECT_EQ(settled.invalid, 1u);
+    EXPECT_EQ(settled.valid, 1u);
+    EXPECT_EQ(settled.unchecked, 1u);
+    EXPECT_EQ(roadMap.edge(a, b)->validity, srm::EdgeValidity::Valid);
+    EXPECT_EQ(roadMap.edge(b, c)->validity, srm::EdgeValidity::Invalid);
+    EXPECT_EQ(roadMap.edge(a, d)->validity, srm::EdgeValidity::Unchecked);
+    EXPECT_EQ(roadMap.edge(b, e)->validity, srm::EdgeValidity::Valid);
+    EXPECT_EQ(roadMap.edge(b, f)->validity, srm::EdgeValidity::Invalid);
+    // The Invalid edge no longer joins c to the rest: a search from a finds no path to c.
+    EXPECT_FALSE(roadMap.dijkstra(a, c).has_value());
+    EXPECT_TRUE(roadMap.dijkstra(a, d).has_value());
+
+    // Idempotent: a second pass decides nothing new.
+    const SettledEdges again = settleKnownEdges(roadMap, grid, si);
+    EXPECT_EQ(again.invalid, 0u);
+    EXPECT_EQ(again.valid, 0u);
+    EXPECT_EQ(again.unchecked, 1u);
+}

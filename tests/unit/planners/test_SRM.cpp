@@ -1142,6 +1142,69 @@ TEST(SRM, ClearUndoesTheGrowthOfAGivenRoadMap)
 
 // ---- 8. any objective: best paths of the road map, against a brute force -----------------------------------------
 
+TEST(SRM, EndsThatSeeEachOtherAreJoinedByTheStraightMotion)
+{
+    quiet();
+    const Plane plane = wallWithGap();
+    auto planner = std::make_shared<SRM>(plane.si);
+    planner->setRoadMap(squareLattice(plane));
+    // Both west of the wall, off the lattice: the straight motion is free and shorter than any lattice path.
+    const Position a(0.12, 0.13), b(0.37, 0.81);
+    auto pdef = makeQuery(plane, a, b);
+    planner->setProblemDefinition(pdef);
+    expectAnswers(pdef, run(*planner, 10.0), "west to west");
+    const std::vector<Position> path = positionsOf(pdef);
+    ASSERT_EQ(path.size(), 2u);
+    EXPECT_EQ(path.front(), a);
+    EXPECT_EQ(path.back(), b);
+    // Through the wall: no straight motion, the path goes round by the gap.
+    const Position c(0.85, 0.2);
+    auto across = makeQuery(plane, a, c);
+    planner->setProblemDefinition(across);
+    expectAnswers(across, run(*planner, 10.0), "west to east");
+    double top = 0.0;
+    for (const Position &p : positionsOf(across))
+        top = std::max(top, p.y());
+    EXPECT_GT(top, 0.6);
+}
+
+TEST(SRM, ALazyDeletionIsRepairedLocallyWhenItOnlyMakesADetour)
+{
+    quiet();
+    // A ring of vertices round a wall, and one chord through the wall that is not checked yet: deleting the chord
+    // leaves a long detour round the ring. The reconnection joins the vertices near the chord's ends by the shortest
+    // free motion between the two sides, here from below the wall.
+    const Plane plane = makePlane({Box{0.48, 0.3, 0.52, 0.7}});
+    RoadMap given;
+    const std::size_t w = given.addVertex(Position(0.3, 0.5)), e = given.addVertex(Position(0.7, 0.5));
+    const std::size_t ws = given.addVertex(Position(0.3, 0.25)), es = given.addVertex(Position(0.7, 0.25));
+    const std::size_t nw = given.addVertex(Position(0.3, 0.95)), ne = given.addVertex(Position(0.7, 0.95));
+    given.addEdge(w, e);  // through the wall
+    given.addEdge(w, ws, EdgeValidity::Valid);
+    given.addEdge(e, es, EdgeValidity::Valid);
+    given.addEdge(w, nw, EdgeValidity::Valid);
+    given.addEdge(e, ne, EdgeValidity::Valid);
+    given.addEdge(nw, ne, EdgeValidity::Valid);  // the detour, round the top
+    for (const double radius : {0.0, 0.3})
+    {
+        auto planner = std::make_shared<SRM>(plane.si);
+        planner->setReconnectRadius(radius);
+        planner->setQueryConnections(1);
+        planner->setRoadMap(given);
+        auto pdef = makeQuery(plane, Position(0.3, 0.5), Position(0.7, 0.5));
+        planner->setProblemDefinition(pdef);
+        expectAnswers(pdef, run(*planner, 10.0), "radius " + std::to_string(radius));
+        EXPECT_EQ(planner->getRepairCount(), 1u);
+        double top = 0.0;
+        for (const Position &p : positionsOf(pdef))
+            top = std::max(top, p.y());
+        if (radius == 0.0)
+            EXPECT_GT(top, 0.9) << "without reconnection, round the top";
+        else
+            EXPECT_LT(top, 0.51) << "with it, below the wall by the new edge ws-es";
+    }
+}
+
 TEST(SRM, PathLengthIsOptimalOnTheRoadMap)
 {
     quiet();

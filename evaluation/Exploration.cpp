@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 #include <set>
 #include <sstream>
@@ -26,6 +27,7 @@
 
 #include "srm/DistanceField.h"
 #include "srm/Exceptions.h"
+#include "srm/GridSearch.h"
 #include "srm/Image.h"
 #include "srm/RayTracing.h"
 #include "srm/evaluation/Oracle.h"
@@ -330,9 +332,9 @@ namespace srm
             bool ended{false};
             Clock::time_point started;
 
-            // Grid Dijkstra from the robot (planners other than srm).
-            std::vector<double> gridDistance;
-            std::vector<std::size_t> gridParent;
+            // Grid Dijkstra from the robot (planners other than srm); gridSearched: it ran from the robot's cell.
+            std::optional<GridSearch> gridSearch;
+            bool gridSearched{false};
 
             ExplorationResult result;
             /** Factor of the Unchecked edges in the distances on G (infinity: Valid edges only). */
@@ -510,53 +512,25 @@ namespace srm
                 return planSetup->getSpaceInformation()->isValid(st.get());
             }
 
-            /** Dijkstra over Free cells (and the robot's own cell) whose clearance admits the planning radius. */
+            /** Dijkstra (GridSearch) from the robot's cell over Free cells whose clearance admits the planning
+                radius. */
             void computeGridDistances()
             {
                 const GridGeometry &g = grid.geometry();
-                const std::size_t n = g.cellCount();
-                gridDistance.assign(n, std::numeric_limits<double>::infinity());
-                gridParent.assign(n, std::numeric_limits<std::size_t>::max());
+                if (!gridSearch)
+                    gridSearch.emplace(g);
                 const auto startCell = g.worldToCell(position());
-                if (!startCell)
+                gridSearched = startCell.has_value();
+                if (!gridSearched)
                     return;
-                const std::size_t s = g.linear(*startCell);
-                using Item = std::pair<double, std::size_t>;
-                std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-                gridDistance[s] = 0.0;
-                gridParent[s] = s;
-                open.emplace(0.0, s);
-                const double res = g.resolution;
-                auto passable = [&](const Index &c)
-                { return grid.state(c) == CellState::Free && field.distance(c) >= planRadius; };
-                while (!open.empty())
-                {
-                    const auto [d, c] = open.top();
-                    open.pop();
-                    if (d > gridDistance[c])
-                        continue;
-                    const Index ci = g.fromLinear(c);
-                    for (int dy = -1; dy <= 1; ++dy)
-                        for (int dx = -1; dx <= 1; ++dx)
-                        {
-                            if (dx == 0 && dy == 0)
-                                continue;
-                            const Index m(ci.x() + dx, ci.y() + dy);
-                            if (!g.contains(m) || !passable(m))
-                                continue;
-                            if (dx != 0 && dy != 0 &&
-                                (!passable(Index(ci.x() + dx, ci.y())) || !passable(Index(ci.x(), ci.y() + dy))))
-                                continue;  // no corner cutting
-                            const double nd = d + res * (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0);
-                            const std::size_t l = g.linear(m);
-                            if (nd < gridDistance[l])
-                            {
-                                gridDistance[l] = nd;
-                                gridParent[l] = c;
-                                open.emplace(nd, l);
-                            }
-                        }
-                }
+                gridSearch->run({g.linear(*startCell)}, [&](const Index &c)
+                                { return grid.state(c) == CellState::Free && field.distance(c) >= planRadius; });
+            }
+
+            /** Grid distance [m] from the robot to a cell (infinity when not reached or not searched). */
+            double gridDistance(std::size_t cell) const
+            {
+                return gridSearched ? gridSearch->distance(cell) : std::numeric_limits<double>::infinity();
             }
 
             bool isBlacklisted(const Position &p) const
@@ -706,7 +680,7 @@ namespace srm
                         std::vector<std::pair<double, std::size_t>> cells;
                         for (std::size_t k = 0; k < cluster.cells.size(); ++k)
                         {
-                            const double d = gridDistance[g.linear(cluster.cells[k])];
+                            const double d = gridDistance(g.linear(cluster.cells[k]));
                             if (std::isfinite(d) && !isBlacklisted(g.cellCenter(cluster.cells[k])))
                                 cells.emplace_back(d, k);
                         }
@@ -853,17 +827,12 @@ namespace srm
             {
                 const GridGeometry &g = grid.geometry();
                 const auto gc = g.worldToCell(goal);
-                if (!gc || gridDistance.empty() || !std::isfinite(gridDistance[g.linear(*gc)]))
+                if (!gc || !std::isfinite(gridDistance(g.linear(*gc))))
                     return std::nullopt;
                 std::vector<Position> cells;
-                for (std::size_t c = g.linear(*gc);; c = gridParent[c])
-                {
+                for (const std::size_t c : gridSearch->pathTo(g.linear(*gc)))
                     cells.push_back(g.cellCenter(g.fromLinear(c)));
-                    if (gridParent[c] == c)
-                        break;
-                }
-                cells.back() = position();  // the robot's exact position instead of its cell centre
-                std::reverse(cells.begin(), cells.end());
+                cells.front() = position();  // the robot's exact position instead of its cell centre
                 return shortcut(cells);
             }
 

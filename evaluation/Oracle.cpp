@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "srm/Exceptions.h"
+#include "srm/GridSearch.h"
 #include "srm/RayTracing.h"
 
 namespace srm::evaluation
@@ -23,7 +24,6 @@ namespace srm::evaluation
     namespace
     {
         constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
-        constexpr double kSqrt2 = 1.41421356237309504880;
         constexpr double kInf = std::numeric_limits<double>::infinity();
 
         /** Shortest decimal form that reads back as \a v (0.6, not 0.59999999999999998). */
@@ -75,58 +75,12 @@ namespace srm::evaluation
             return *cell;
         }
 
-        /** Dijkstra on the grid in cell units. \a dist is resized and reset. When \a isTarget is given, stops
-            once \a targets target cells are settled. When \a pred is given, records the predecessor of each
-            settled cell (-1 for the source). */
-        void dijkstra(const GridGeometry &g, const std::vector<std::uint8_t> &passable, std::size_t source,
-                      std::vector<double> &dist, const std::vector<std::uint8_t> *isTarget, std::size_t targets,
-                      std::vector<std::int64_t> *pred)
+        /** GridSearch over the cells with \a passable set. */
+        std::size_t searchGrid(GridSearch &search, const std::vector<std::uint8_t> &passable, std::size_t source,
+                               const std::vector<std::size_t> &targets = {})
         {
-            dist.assign(g.cellCount(), kInf);
-            if (pred)
-                pred->assign(g.cellCount(), -1);
-            using Entry = std::pair<double, std::size_t>;
-            std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-            dist[source] = 0.0;
-            open.emplace(0.0, source);
-            const int w = g.width, h = g.height;
-            static constexpr int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-            static constexpr int dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-            static constexpr double cost[8] = {1.0, 1.0, 1.0, 1.0, kSqrt2, kSqrt2, kSqrt2, kSqrt2};
-            std::size_t left = targets;
-            while (!open.empty())
-            {
-                const auto [d, i] = open.top();
-                open.pop();
-                if (d > dist[i])
-                    continue;
-                if (isTarget && (*isTarget)[i] != 0)
-                {
-                    if (left <= 1)
-                        return;
-                    --left;
-                }
-                const int x = static_cast<int>(i % static_cast<std::size_t>(w));
-                const int y = static_cast<int>(i / static_cast<std::size_t>(w));
-                for (int k = 0; k < 8; ++k)
-                {
-                    const int nx = x + dx[k], ny = y + dy[k];
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h)
-                        continue;
-                    const std::size_t j =
-                        static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) + static_cast<std::size_t>(nx);
-                    if (passable[j] == 0)
-                        continue;
-                    const double nd = d + cost[k];
-                    if (nd < dist[j])
-                    {
-                        dist[j] = nd;
-                        if (pred)
-                            (*pred)[j] = static_cast<std::int64_t>(i);
-                        open.emplace(nd, j);
-                    }
-                }
-            }
+            const GridGeometry &g = search.geometry();
+            return search.run({source}, [&](const Index &c) { return passable[g.linear(c)] != 0; }, targets);
         }
 
         int effectiveBeams(const OracleOptions &options, double resolution)
@@ -265,11 +219,9 @@ namespace srm::evaluation
                                   std::to_string(geometry.width) + " x " + std::to_string(geometry.height) + " cells");
         if (passable[geometry.linear(source)] == 0)
             throw InvalidArgument("gridPathDistances: source cell " + cell + " is not passable");
-        std::vector<double> dist;
-        dijkstra(geometry, passable, geometry.linear(source), dist, nullptr, 0, nullptr);
-        for (double &d : dist)
-            d *= geometry.resolution;
-        return dist;
+        GridSearch search(geometry);
+        searchGrid(search, passable, geometry.linear(source));
+        return search.distances();
     }
 
     double openTourLength(const DistanceMatrix &distances, const std::vector<std::size_t> &order)
@@ -483,21 +435,15 @@ namespace srm::evaluation
             nodes.push_back(candidates[c]);
         const std::size_t m = nodes.size();
         DistanceMatrix distances(m, std::vector<double>(m, 0.0));
-        std::vector<double> dist;
-        std::vector<std::uint8_t> isTarget(n, 0);
+        GridSearch search(g);
         for (std::size_t a = 0; a + 1 < m; ++a)
         {
-            std::fill(isTarget.begin(), isTarget.end(), std::uint8_t{0});
-            std::size_t targets = 0;
+            std::vector<std::size_t> targets(nodes.begin() + static_cast<std::ptrdiff_t>(a) + 1, nodes.end());
+            std::sort(targets.begin(), targets.end());
+            targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+            searchGrid(search, placements, nodes[a], targets);  // ends once all of them are settled
             for (std::size_t b = a + 1; b < m; ++b)
-                if (isTarget[nodes[b]] == 0)
-                {
-                    isTarget[nodes[b]] = 1;
-                    ++targets;
-                }
-            dijkstra(g, placements, nodes[a], dist, &isTarget, targets, nullptr);
-            for (std::size_t b = a + 1; b < m; ++b)
-                distances[a][b] = distances[b][a] = dist[nodes[b]] * g.resolution;
+                distances[a][b] = distances[b][a] = search.distance(nodes[b]);
         }
         std::vector<std::size_t> order = nearestNeighbourTour(distances, 0);
         result.twoOptMoves = improveTourTwoOpt(distances, order);
@@ -512,18 +458,13 @@ namespace srm::evaluation
         if (options.computePath)
         {
             result.path.push_back(g.cellCenter(startCell));
-            std::vector<std::int64_t> pred;
             for (std::size_t s = 1; s < m; ++s)
             {
                 const std::size_t from = nodes[order[s - 1]], to = nodes[order[s]];
-                std::fill(isTarget.begin(), isTarget.end(), std::uint8_t{0});
-                isTarget[to] = 1;
-                dijkstra(g, placements, from, dist, &isTarget, 1, &pred);
-                std::vector<Position> leg;
-                for (std::int64_t i = static_cast<std::int64_t>(to); i >= 0 && static_cast<std::size_t>(i) != from;
-                     i = pred[static_cast<std::size_t>(i)])
-                    leg.push_back(g.cellCenter(g.fromLinear(static_cast<std::size_t>(i))));
-                result.path.insert(result.path.end(), leg.rbegin(), leg.rend());
+                searchGrid(search, placements, from, {to});
+                const std::vector<std::size_t> leg = search.pathTo(to);
+                for (std::size_t k = 1; k < leg.size(); ++k)  // leg[0] is from, already on the path
+                    result.path.push_back(g.cellCenter(g.fromLinear(leg[k])));
             }
         }
         result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -23,6 +23,7 @@
 #include <ompl/util/Time.h>
 
 #include "srm/Exceptions.h"
+#include "srm/GridSearch.h"
 #include "srm/evaluation/EmbeddedMaps.h"
 #include "srm/planners/GridSetup.h"
 #include "srm/planners/SRM.h"
@@ -501,61 +502,19 @@ namespace srm::evaluation
         const auto ca = g.worldToCell(a), cb = g.worldToCell(b);
         if (!ca || !cb || !checker.isCellValid(*ca) || !checker.isCellValid(*cb))
             return std::nullopt;
-        const std::size_t n = g.cellCount();
-        std::vector<signed char> valid(n, -1);  // -1 not looked at yet, 0 invalid, 1 valid
+        std::vector<signed char> valid(g.cellCount(), -1);  // -1 not looked at yet, 0 invalid, 1 valid
         auto isValid = [&](const Index &c)
         {
-            if (!g.contains(c))
-                return false;
             auto &v = valid[g.linear(c)];
             if (v < 0)
                 v = checker.isCellValid(c) ? 1 : 0;
             return v == 1;
         };
-        const double r = g.resolution, diag = std::sqrt(2.0) * g.resolution;
-        auto heuristic = [&](const Index &c)
-        {
-            const int dx = std::abs(c.x() - cb->x()), dy = std::abs(c.y() - cb->y());
-            return static_cast<double>(std::max(dx, dy) - std::min(dx, dy)) * r +
-                   static_cast<double>(std::min(dx, dy)) * diag;
-        };
-        std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-        using Item = std::tuple<double, double, std::size_t>;  // (f, g, cell)
-        std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-        const std::size_t s = g.linear(*ca), t = g.linear(*cb);
-        dist[s] = 0.0;
-        open.emplace(heuristic(*ca), 0.0, s);
-        while (!open.empty())
-        {
-            const auto [f, d, u] = open.top();
-            open.pop();
-            (void)f;
-            if (d > dist[u])
-                continue;
-            if (u == t)
-                return d + (a - g.cellCenter(*ca)).norm() + (b - g.cellCenter(*cb)).norm();
-            const Index cu = g.fromLinear(u);
-            for (int dx = -1; dx <= 1; ++dx)
-                for (int dy = -1; dy <= 1; ++dy)
-                {
-                    if (dx == 0 && dy == 0)
-                        continue;
-                    const Index cv(cu.x() + dx, cu.y() + dy);
-                    if (!isValid(cv))
-                        continue;
-                    if (dx != 0 && dy != 0 &&
-                        (!isValid(Index(cu.x() + dx, cu.y())) || !isValid(Index(cu.x(), cu.y() + dy))))
-                        continue;
-                    const std::size_t v = g.linear(cv);
-                    const double nd = d + ((dx != 0 && dy != 0) ? diag : r);
-                    if (nd < dist[v])
-                    {
-                        dist[v] = nd;
-                        open.emplace(nd + heuristic(cv), nd, v);
-                    }
-                }
-        }
-        return std::nullopt;
+        GridSearch search(g);
+        const std::size_t t = g.linear(*cb);
+        if (search.run({g.linear(*ca)}, isValid, {t}) == GridSearch::NONE)
+            return std::nullopt;
+        return search.distance(t) + (a - g.cellCenter(*ca)).norm() + (b - g.cellCenter(*cb)).norm();
     }
 
     std::vector<std::int32_t> gridComponents(const planners::GridValidityChecker &checker)

@@ -32,6 +32,7 @@ srm_add_test(test_LabelMap unit/core/test_LabelMap.cpp srm_core)
 srm_add_test(test_RealMaps unit/core/test_RealMaps.cpp srm_core)
 
 srm_add_test(test_RoadMap unit/core/test_RoadMap.cpp srm_core)
+srm_add_test(test_GridSearch unit/core/test_GridSearch.cpp srm_core)
 srm_add_test(test_FrontierDetector unit/core/test_FrontierDetector.cpp srm_core)
 srm_add_test(test_SemanticMap unit/core/test_SemanticMap.cpp srm_core)
 

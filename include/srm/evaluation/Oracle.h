@@ -48,9 +48,10 @@ namespace srm::evaluation
         @throw InvalidArgument as reachablePlacementCells(). */
     double reachableFreeArea(const World &world, const Position &start, double robotRadius);
 
-    /** \brief Shortest path distances on the grid from \a source [m]: Dijkstra over the cells with \a passable
-        set, 8-connected, with exact step lengths (1 and sqrt 2 cells) times the resolution; a diagonal step needs
-        only its two end cells passable.
+    /** \brief Shortest path distances on the grid from \a source [m]: GridSearch (Dijkstra) over the cells with
+        \a passable set, 8-connected, with exact step lengths (1 and sqrt 2 cells) times the resolution; a diagonal
+        step needs its two end cells and the two cells beside it passable (no corner cutting, the rule of every grid
+        search of the project).
         \param geometry the grid
         \param passable one flag per cell (non-zero passable), row-major
         \param source the start cell; must be inside the grid and passable

@@ -280,6 +280,10 @@ TEST(GridPathDistances, MatchesBruteForceRelaxation)
                             const Index nb(x + dx, y + dy);
                             if ((dx == 0 && dy == 0) || !g.contains(nb) || passable[g.linear(nb)] == 0)
                                 continue;
+                            // No corner cutting: a diagonal step needs both cells beside it passable.
+                            if (dx != 0 && dy != 0 &&
+                                (passable[g.linear(Index(x + dx, y))] == 0 || passable[g.linear(Index(x, y + dy))] == 0))
+                                continue;
                             const double c = ref[g.linear(nb)] + ((dx != 0 && dy != 0) ? std::sqrt(2.0) : 1.0);
                             if (c < ref[i] - 1e-12)
                             {

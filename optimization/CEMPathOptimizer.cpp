@@ -148,14 +148,9 @@ namespace srm
 
         CEMPathOptimizer::CEMPathOptimizer(ompl::base::SpaceInformationPtr si, PathRewardConstPtr reward,
                                            const CEMOptions &options)
-          : si_(std::move(si)), reward_(std::move(reward)), options_(options)
+          : PathOptimizer("CEMPathOptimizer", std::move(si), std::move(reward)), options_(options)
         {
-            if (!si_)
-                throw InvalidArgument("CEMPathOptimizer: the space information is null");
-            if (!reward_)
-                throw InvalidArgument("CEMPathOptimizer: the reward is null");
             options_.validate();
-            planners::planarSpaceType(*si_->getStateSpace());
         }
 
         void CEMPathOptimizer::setOptions(const CEMOptions &options)
@@ -164,38 +159,16 @@ namespace srm
             options_ = options;
         }
 
-        PathOptimizationResult CEMPathOptimizer::optimize(ompl::geometric::PathGeometric &path, double maxTime)
+        bool CEMPathOptimizer::search(const PathConstraints &constraints,
+                                      const ompl::base::PlannerTerminationCondition &ptc, PathOptimizationResult &r,
+                                      std::vector<Position> &best)
         {
-            return optimize(path, ompl::base::timedPlannerTerminationCondition(maxTime));
-        }
-
-        PathOptimizationResult CEMPathOptimizer::optimize(ompl::geometric::PathGeometric &path,
-                                                          const ompl::base::PlannerTerminationCondition &ptc)
-        {
-            const ompl::time::point start = ompl::time::now();
-            if (path.getStateCount() < 2)
-                throw InvalidArgument("CEMPathOptimizer::optimize: the path has " +
-                                      std::to_string(path.getStateCount()) + " states, at least 2 are needed");
-            PathOptimizationResult r;
-            r.input = reward_->evaluate(path, Evaluation::Exact);
-            r.output = r.input;
-            r.lengthBound = r.input.length;
-
-            const ompl::geometric::PathGeometric work = subdividePath(path, options_.maxSegmentLength);
-            const PathConstraints constraints(si_, work, options_.maxTurningAngle, r.lengthBound);
             const std::vector<Position> &base = constraints.inputPositions();
             const std::size_t n = base.size();
-            if (n < 3)
-            {
-                // No interior via-point: nothing to vary.
-                r.converged = true;
-                r.time = ompl::time::seconds(ompl::time::now() - start);
-                return r;
-            }
             const std::size_t m = n - 2;
 
             ompl::RNG rng(options_.seed);
-            std::vector<Position> best = base;
+            best = base;
             double bestReward = r.input.reward;
             bool better = false;
             const std::vector<Position> start0 =
@@ -330,16 +303,7 @@ namespace srm
                     break;
             }
 
-            if (better)
-            {
-                path = constraints.toPath(best);
-                r.improved = true;
-                r.output = reward_->evaluate(path, Evaluation::Exact);
-            }
-            r.time = ompl::time::seconds(ompl::time::now() - start);
-            OMPL_DEBUG("CEMPathOptimizer: %u iterations, %zu accepted, %zu rejected, reward %g -> %g in %g s",
-                       r.iterations, r.samplesAccepted, r.samplesRejected, r.input.reward, r.output.reward, r.time);
-            return r;
+            return better;
         }
     }  // namespace optimization
 }  // namespace srm

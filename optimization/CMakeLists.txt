@@ -2,6 +2,7 @@
 add_library(srm_optimization
     PathReward.cpp
     InformationObjective.cpp
+    PathOptimizer.cpp
     CEMPathOptimizer.cpp
     NLoptPathOptimizer.cpp
 )

@@ -217,14 +217,9 @@ namespace srm
 
         NLoptPathOptimizer::NLoptPathOptimizer(ompl::base::SpaceInformationPtr si, PathRewardConstPtr reward,
                                                const NLoptOptions &options)
-          : si_(std::move(si)), reward_(std::move(reward)), options_(options)
+          : PathOptimizer("NLoptPathOptimizer", std::move(si), std::move(reward)), options_(options)
         {
-            if (!si_)
-                throw InvalidArgument("NLoptPathOptimizer: the space information is null");
-            if (!reward_)
-                throw InvalidArgument("NLoptPathOptimizer: the reward is null");
             options_.validate();
-            planners::planarSpaceType(*si_->getStateSpace());
         }
 
         void NLoptPathOptimizer::setOptions(const NLoptOptions &options)
@@ -233,33 +228,16 @@ namespace srm
             options_ = options;
         }
 
-        PathOptimizationResult NLoptPathOptimizer::optimize(ompl::geometric::PathGeometric &path, double maxTime)
+        bool NLoptPathOptimizer::search(const PathConstraints &constraints,
+                                        const ompl::base::PlannerTerminationCondition &ptc, PathOptimizationResult &r,
+                                        std::vector<Position> &best)
         {
-            return optimize(path, ompl::base::timedPlannerTerminationCondition(maxTime));
-        }
-
-        PathOptimizationResult NLoptPathOptimizer::optimize(ompl::geometric::PathGeometric &path,
-                                                            const ompl::base::PlannerTerminationCondition &ptc)
-        {
-            const ompl::time::point start = ompl::time::now();
-            if (path.getStateCount() < 2)
-                throw InvalidArgument("NLoptPathOptimizer::optimize: the path has " +
-                                      std::to_string(path.getStateCount()) + " states, at least 2 are needed");
-            PathOptimizationResult r;
-            r.input = reward_->evaluate(path, Evaluation::Exact);
-            r.output = r.input;
-            r.lengthBound = r.input.length;
-
-            const ompl::geometric::PathGeometric work = subdividePath(path, options_.maxSegmentLength);
-            const PathConstraints constraints(si_, work, options_.maxTurningAngle, r.lengthBound);
-            const std::vector<Position> &base = constraints.inputPositions();
-            if (base.size() < 3 || ptc())
+            if (ptc())
             {
-                r.converged = base.size() < 3;
-                r.terminated = base.size() >= 3;
-                r.time = ompl::time::seconds(ompl::time::now() - start);
-                return r;
+                r.terminated = true;
+                return false;
             }
+            const std::vector<Position> &base = constraints.inputPositions();
             const std::size_t interior = base.size() - 2;
             const auto dim = static_cast<unsigned int>(2 * interior);
 
@@ -325,15 +303,8 @@ namespace srm
             si_->freeState(p.scratch);
 
             if (p.better)
-            {
-                path = constraints.toPath(p.best);
-                r.improved = true;
-                r.output = reward_->evaluate(path, Evaluation::Exact);
-            }
-            r.time = ompl::time::seconds(ompl::time::now() - start);
-            OMPL_DEBUG("NLoptPathOptimizer: %u evaluations, %zu feasible, reward %g -> %g in %g s", r.iterations,
-                       r.samplesAccepted, r.input.reward, r.output.reward, r.time);
-            return r;
+                best = p.best;
+            return p.better;
         }
     }  // namespace optimization
 }  // namespace srm

@@ -12,6 +12,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/ClassForward.h>
 
+#include "srm/optimization/PathOptimizer.h"
 #include "srm/optimization/PathReward.h"
 
 namespace srm
@@ -110,7 +111,7 @@ namespace srm
            M. Kobilarov, Cross-entropy motion planning, The International Journal of Robotics Research 31(7),
            2012. DOI: [10.1177/0278364912444543](https://doi.org/10.1177/0278364912444543)
         */
-        class CEMPathOptimizer
+        class CEMPathOptimizer : public PathOptimizer
         {
         public:
             /** \brief An optimizer for paths of \a si with the reward model \a reward.
@@ -118,15 +119,6 @@ namespace srm
                 planar. */
             CEMPathOptimizer(ompl::base::SpaceInformationPtr si, PathRewardConstPtr reward,
                              const CEMOptions &options = CEMOptions());
-
-            /** \brief Optimise \a path in place; it is replaced only by a better path that satisfies every
-                constraint (exact reward), otherwise left unchanged.
-                @throw InvalidArgument when the path has fewer than 2 states. */
-            PathOptimizationResult optimize(ompl::geometric::PathGeometric &path,
-                                            const ompl::base::PlannerTerminationCondition &ptc);
-
-            /** \brief optimize() with a time limit [s]. */
-            PathOptimizationResult optimize(ompl::geometric::PathGeometric &path, double maxTime);
 
             /** \brief The options. */
             const CEMOptions &options() const
@@ -136,21 +128,19 @@ namespace srm
             /** \brief Replace the options. @throw InvalidArgument when they are invalid. */
             void setOptions(const CEMOptions &options);
 
-            /** \brief The reward model. */
-            const PathRewardConstPtr &reward() const
+        protected:
+            double maxSegmentLength() const override
             {
-                return reward_;
+                return options_.maxSegmentLength;
             }
-
-            /** \brief The space information. */
-            const ompl::base::SpaceInformationPtr &getSpaceInformation() const
+            double maxTurningAngle() const override
             {
-                return si_;
+                return options_.maxTurningAngle;
             }
+            bool search(const PathConstraints &constraints, const ompl::base::PlannerTerminationCondition &ptc,
+                        PathOptimizationResult &r, std::vector<Position> &best) override;
 
         private:
-            ompl::base::SpaceInformationPtr si_;
-            PathRewardConstPtr reward_;
             CEMOptions options_;
         };
     }  // namespace optimization

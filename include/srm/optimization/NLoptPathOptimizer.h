@@ -10,6 +10,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/ClassForward.h>
 
+#include "srm/optimization/PathOptimizer.h"
 #include "srm/optimization/PathReward.h"
 
 namespace srm
@@ -82,7 +83,7 @@ namespace srm
 
            S. G. Johnson, The NLopt nonlinear-optimization package, https://github.com/stevengj/nlopt
         */
-        class NLoptPathOptimizer
+        class NLoptPathOptimizer : public PathOptimizer
         {
         public:
             /** \brief An optimizer for paths of \a si with the reward model \a reward.
@@ -90,17 +91,6 @@ namespace srm
                 planar. */
             NLoptPathOptimizer(ompl::base::SpaceInformationPtr si, PathRewardConstPtr reward,
                                const NLoptOptions &options = NLoptOptions());
-
-            /** \brief Optimise \a path in place; it is replaced only by a better path that satisfies every
-                constraint (exact reward), otherwise left unchanged.
-                PathOptimizationResult::iterations counts objective evaluations, samplesAccepted / samplesRejected
-                the evaluated points that passed / failed PathConstraints, converged that NLopt met its xtol or
-                ftol test. @throw InvalidArgument when the path has fewer than 2 states. */
-            PathOptimizationResult optimize(ompl::geometric::PathGeometric &path,
-                                            const ompl::base::PlannerTerminationCondition &ptc);
-
-            /** \brief optimize() with a time limit [s]. */
-            PathOptimizationResult optimize(ompl::geometric::PathGeometric &path, double maxTime);
 
             /** \brief The options. */
             const NLoptOptions &options() const
@@ -110,15 +100,22 @@ namespace srm
             /** \brief Replace the options. @throw InvalidArgument when they are invalid. */
             void setOptions(const NLoptOptions &options);
 
-            /** \brief The reward model. */
-            const PathRewardConstPtr &reward() const
+        protected:
+            double maxSegmentLength() const override
             {
-                return reward_;
+                return options_.maxSegmentLength;
             }
+            double maxTurningAngle() const override
+            {
+                return options_.maxTurningAngle;
+            }
+            /** PathOptimizationResult::iterations counts objective evaluations, samplesAccepted / samplesRejected the
+                evaluated points that passed / failed PathConstraints, converged that NLopt met its xtol or ftol
+                test. */
+            bool search(const PathConstraints &constraints, const ompl::base::PlannerTerminationCondition &ptc,
+                        PathOptimizationResult &r, std::vector<Position> &best) override;
 
         private:
-            ompl::base::SpaceInformationPtr si_;
-            PathRewardConstPtr reward_;
             NLoptOptions options_;
         };
     }  // namespace optimization

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
 #include "srm/GridSearch.h"
 #include "srm/RayTracing.h"
 
@@ -26,25 +27,10 @@ namespace srm::evaluation
         constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
         constexpr double kInf = std::numeric_limits<double>::infinity();
 
-        /** Shortest decimal form that reads back as \a v (0.6, not 0.59999999999999998). */
-        std::string number(double v)
-        {
-            std::string text;
-            for (int precision = 6; precision <= 17; ++precision)
-            {
-                std::ostringstream s;
-                s.precision(precision);
-                s << v;
-                text = s.str();
-                if (!std::isfinite(v) || std::strtod(text.c_str(), nullptr) == v)
-                    break;
-            }
-            return text;
-        }
 
         std::string point(const Position &p)
         {
-            return "(" + number(p.x()) + ", " + number(p.y()) + ")";
+            return "(" + detail::formatNumber(p.x()) + ", " + detail::formatNumber(p.y()) + ")";
         }
 
         [[noreturn]] void invalidOption(const std::string &field, const std::string &value, const std::string &rule)
@@ -55,7 +41,7 @@ namespace srm::evaluation
         void checkRadius(double robotRadius)
         {
             if (!(robotRadius >= 0.0) || !std::isfinite(robotRadius))
-                throw InvalidArgument("oracle: robotRadius = " + number(robotRadius) +
+                throw InvalidArgument("oracle: robotRadius = " + detail::formatNumber(robotRadius) +
                                       " is invalid: must be non-negative and finite [m]");
         }
 
@@ -69,9 +55,9 @@ namespace srm::evaluation
                 throw InvalidArgument("oracle: start " + point(start) + " is outside the grid " + point(g.origin) +
                                       " - " + point(g.maxCorner()));
             if (!world.discFits(start, robotRadius))
-                throw InvalidArgument("oracle: the robot (robotRadius = " + number(robotRadius) +
+                throw InvalidArgument("oracle: the robot (robotRadius = " + detail::formatNumber(robotRadius) +
                                       " m) does not fit at start " + point(start) +
-                                      " (clearance = " + number(world.clearance(start)) + " m)");
+                                      " (clearance = " + detail::formatNumber(world.clearance(start)) + " m)");
             return *cell;
         }
 
@@ -301,15 +287,15 @@ namespace srm::evaluation
     void OracleOptions::validate() const
     {
         if (!(robotRadius >= 0.0) || !std::isfinite(robotRadius))
-            invalidOption("robotRadius", number(robotRadius), "must be non-negative and finite [m]");
+            invalidOption("robotRadius", detail::formatNumber(robotRadius), "must be non-negative and finite [m]");
         if (!(sensorRange > 0.0) || !std::isfinite(sensorRange))
-            invalidOption("sensorRange", number(sensorRange), "must be positive and finite [m]");
+            invalidOption("sensorRange", detail::formatNumber(sensorRange), "must be positive and finite [m]");
         if (beams < 0)
             invalidOption("beams", std::to_string(beams), "must be at least 1, or 0 for automatic");
         if (!(viewpointSpacing > 0.0) || !std::isfinite(viewpointSpacing))
-            invalidOption("viewpointSpacing", number(viewpointSpacing), "must be positive and finite [m]");
+            invalidOption("viewpointSpacing", detail::formatNumber(viewpointSpacing), "must be positive and finite [m]");
         if (!(coverageTarget > 0.0) || !(coverageTarget <= 1.0))
-            invalidOption("coverageTarget", number(coverageTarget), "must be in (0, 1]");
+            invalidOption("coverageTarget", detail::formatNumber(coverageTarget), "must be in (0, 1]");
     }
 
     OracleResult computeOracleTour(const World &world, const Position &start, const OracleOptions &options)

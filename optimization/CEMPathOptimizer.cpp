@@ -19,6 +19,7 @@
 #include <ompl/util/Time.h>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
 #include "srm/planners/GridSetup.h"
 
 namespace srm
@@ -36,18 +37,7 @@ namespace srm
 
         namespace
         {
-            std::string str(double v)
-            {
-                std::ostringstream s;
-                s << v;
-                return s.str();
-            }
 
-            void require(bool ok, const std::string &what, double value, const char *range)
-            {
-                if (!ok)
-                    throw InvalidArgument(what + " = " + str(value) + " must be " + range);
-            }
 
             /** \brief \a c with every eigenvalue raised to at least \a floor. */
             Eigen::Matrix2d floorCovariance(const Eigen::Matrix2d &c, double floor)
@@ -125,24 +115,24 @@ namespace srm
 
         void CEMOptions::validate() const
         {
-            require(samplesPerIteration >= 2, "CEMOptions: samplesPerIteration", samplesPerIteration, ">= 2");
-            require(maxDrawsFactor >= 1, "CEMOptions: maxDrawsFactor", maxDrawsFactor, ">= 1");
-            require(eliteFraction > 0.0 && eliteFraction <= 1.0, "CEMOptions: eliteFraction", eliteFraction,
+            detail::require(samplesPerIteration >= 2, "CEMOptions: samplesPerIteration", samplesPerIteration, ">= 2");
+            detail::require(maxDrawsFactor >= 1, "CEMOptions: maxDrawsFactor", maxDrawsFactor, ">= 1");
+            detail::require(eliteFraction > 0.0 && eliteFraction <= 1.0, "CEMOptions: eliteFraction", eliteFraction,
                     "in (0, 1]");
-            require(smoothing > 0.0 && smoothing <= 1.0, "CEMOptions: smoothing", smoothing, "in (0, 1]");
-            require(iterations >= 1, "CEMOptions: iterations", iterations, ">= 1");
-            require(varianceFloor > 0.0 && std::isfinite(varianceFloor), "CEMOptions: varianceFloor [m^2]",
+            detail::require(smoothing > 0.0 && smoothing <= 1.0, "CEMOptions: smoothing", smoothing, "in (0, 1]");
+            detail::require(iterations >= 1, "CEMOptions: iterations", iterations, ">= 1");
+            detail::require(varianceFloor > 0.0 && std::isfinite(varianceFloor), "CEMOptions: varianceFloor [m^2]",
                     varianceFloor, "> 0, finite");
-            require(initialStdDev > 0.0 && std::isfinite(initialStdDev), "CEMOptions: initialStdDev [m]", initialStdDev,
+            detail::require(initialStdDev > 0.0 && std::isfinite(initialStdDev), "CEMOptions: initialStdDev [m]", initialStdDev,
                     "> 0, finite");
-            require(convergenceStdDev >= 0.0 && std::isfinite(convergenceStdDev), "CEMOptions: convergenceStdDev [m]",
+            detail::require(convergenceStdDev >= 0.0 && std::isfinite(convergenceStdDev), "CEMOptions: convergenceStdDev [m]",
                     convergenceStdDev, ">= 0, finite");
-            require(stallIterations >= 1, "CEMOptions: stallIterations", stallIterations, ">= 1");
-            require(convergenceTolerance >= 0.0 && std::isfinite(convergenceTolerance),
+            detail::require(stallIterations >= 1, "CEMOptions: stallIterations", stallIterations, ">= 1");
+            detail::require(convergenceTolerance >= 0.0 && std::isfinite(convergenceTolerance),
                     "CEMOptions: convergenceTolerance", convergenceTolerance, ">= 0, finite");
-            require(maxTurningAngle >= 0.0 && maxTurningAngle <= M_PI, "CEMOptions: maxTurningAngle [rad]",
+            detail::require(maxTurningAngle >= 0.0 && maxTurningAngle <= M_PI, "CEMOptions: maxTurningAngle [rad]",
                     maxTurningAngle, "in [0, pi]");
-            require(maxSegmentLength >= 0.0 && std::isfinite(maxSegmentLength), "CEMOptions: maxSegmentLength [m]",
+            detail::require(maxSegmentLength >= 0.0 && std::isfinite(maxSegmentLength), "CEMOptions: maxSegmentLength [m]",
                     maxSegmentLength, ">= 0, finite");
         }
 

@@ -15,6 +15,7 @@
 #include <ompl/base/goals/GoalStates.h>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
 #include "srm/planners/GridSetup.h"
 
 namespace srm
@@ -23,29 +24,18 @@ namespace srm
     {
         namespace
         {
-            std::string str(double v)
-            {
-                std::ostringstream s;
-                s << v;
-                return s.str();
-            }
 
-            void require(bool ok, const std::string &what, double value, const char *range)
-            {
-                if (!ok)
-                    throw InvalidArgument(what + " = " + str(value) + " must be " + range);
-            }
         }  // namespace
 
         void InformationObjectiveOptions::validate() const
         {
-            require(epsilon > 0.0 && epsilon <= 1.0, "InformationObjectiveOptions: epsilon", epsilon, "in (0, 1]");
-            require(informationScale >= 0.0 && std::isfinite(informationScale),
+            detail::require(epsilon > 0.0 && epsilon <= 1.0, "InformationObjectiveOptions: epsilon", epsilon, "in (0, 1]");
+            detail::require(informationScale >= 0.0 && std::isfinite(informationScale),
                     "InformationObjectiveOptions: informationScale [bits/m]", informationScale, ">= 0, finite");
-            require(integrationStep >= 0.0 && std::isfinite(integrationStep),
+            detail::require(integrationStep >= 0.0 && std::isfinite(integrationStep),
                     "InformationObjectiveOptions: integrationStep [m]", integrationStep, ">= 0, finite");
-            require(directionBins >= 4, "InformationObjectiveOptions: directionBins", directionBins, ">= 4");
-            require(costThreshold >= 0.0 && std::isfinite(costThreshold),
+            detail::require(directionBins >= 4, "InformationObjectiveOptions: directionBins", directionBins, ">= 4");
+            detail::require(costThreshold >= 0.0 && std::isfinite(costThreshold),
                     "InformationObjectiveOptions: costThreshold [m]", costThreshold, ">= 0, finite");
         }
 

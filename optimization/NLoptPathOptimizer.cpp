@@ -21,6 +21,7 @@
 #include <ompl/util/Time.h>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
 #include "srm/planners/GridSetup.h"
 #include "srm/planners/GridValidityChecker.h"
 
@@ -40,18 +41,7 @@ namespace srm
 
         namespace
         {
-            std::string str(double v)
-            {
-                std::ostringstream s;
-                s << v;
-                return s.str();
-            }
 
-            void require(bool ok, const std::string &what, double value, const char *range)
-            {
-                if (!ok)
-                    throw InvalidArgument(what + " = " + str(value) + " must be " + range);
-            }
 
             /** \brief Everything the NLopt callbacks need. */
             struct Problem
@@ -200,18 +190,18 @@ namespace srm
 
         void NLoptOptions::validate() const
         {
-            require(maxEvaluations >= 1, "NLoptOptions: maxEvaluations", maxEvaluations, ">= 1");
-            require(maxEvaluations <= static_cast<unsigned int>(std::numeric_limits<int>::max()),
+            detail::require(maxEvaluations >= 1, "NLoptOptions: maxEvaluations", maxEvaluations, ">= 1");
+            detail::require(maxEvaluations <= static_cast<unsigned int>(std::numeric_limits<int>::max()),
                     "NLoptOptions: maxEvaluations", maxEvaluations, "<= INT_MAX");
-            require(initialStep > 0.0 && std::isfinite(initialStep), "NLoptOptions: initialStep [m]", initialStep,
+            detail::require(initialStep > 0.0 && std::isfinite(initialStep), "NLoptOptions: initialStep [m]", initialStep,
                     "> 0, finite");
-            require(xtolAbs >= 0.0 && std::isfinite(xtolAbs), "NLoptOptions: xtolAbs [m]", xtolAbs, ">= 0, finite");
-            require(ftolRel >= 0.0 && std::isfinite(ftolRel), "NLoptOptions: ftolRel", ftolRel, ">= 0, finite");
-            require(maxTurningAngle >= 0.0 && maxTurningAngle <= M_PI, "NLoptOptions: maxTurningAngle [rad]",
+            detail::require(xtolAbs >= 0.0 && std::isfinite(xtolAbs), "NLoptOptions: xtolAbs [m]", xtolAbs, ">= 0, finite");
+            detail::require(ftolRel >= 0.0 && std::isfinite(ftolRel), "NLoptOptions: ftolRel", ftolRel, ">= 0, finite");
+            detail::require(maxTurningAngle >= 0.0 && maxTurningAngle <= M_PI, "NLoptOptions: maxTurningAngle [rad]",
                     maxTurningAngle, "in [0, pi]");
-            require(clearanceStep >= 0.0 && std::isfinite(clearanceStep), "NLoptOptions: clearanceStep [m]",
+            detail::require(clearanceStep >= 0.0 && std::isfinite(clearanceStep), "NLoptOptions: clearanceStep [m]",
                     clearanceStep, ">= 0, finite");
-            require(maxSegmentLength >= 0.0 && std::isfinite(maxSegmentLength), "NLoptOptions: maxSegmentLength [m]",
+            detail::require(maxSegmentLength >= 0.0 && std::isfinite(maxSegmentLength), "NLoptOptions: maxSegmentLength [m]",
                     maxSegmentLength, ">= 0, finite");
         }
 

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
 #include "srm/RayTracing.h"
 #include "srm/planners/GridSetup.h"
 #include "srm/planners/GridValidityChecker.h"
@@ -36,18 +37,7 @@ namespace srm
         {
             constexpr double kTwoPi = 2.0 * M_PI;
 
-            std::string str(double v)
-            {
-                std::ostringstream s;
-                s << v;
-                return s.str();
-            }
 
-            void require(bool ok, const std::string &what, double value, const char *range)
-            {
-                if (!ok)
-                    throw InvalidArgument(what + " = " + str(value) + " must be " + range);
-            }
 
             /** \brief \a a wrapped to [0, 2 pi). */
             double wrapPositive(double a)
@@ -87,19 +77,19 @@ namespace srm
 
         void PathRewardOptions::validate() const
         {
-            require(lambda >= 0.0 && std::isfinite(lambda), "PathRewardOptions: lambda [1/m]", lambda, ">= 0, finite");
-            require(scanSpacing > 0.0 && std::isfinite(scanSpacing), "PathRewardOptions: scanSpacing [m]", scanSpacing,
+            detail::require(lambda >= 0.0 && std::isfinite(lambda), "PathRewardOptions: lambda [1/m]", lambda, ">= 0, finite");
+            detail::require(scanSpacing > 0.0 && std::isfinite(scanSpacing), "PathRewardOptions: scanSpacing [m]", scanSpacing,
                     "> 0, finite");
-            require(rays.beams >= 1, "PathRewardOptions: rays.beams", rays.beams, ">= 1");
-            require(rays.fov > 0.0 && rays.fov <= kTwoPi + 1e-12, "PathRewardOptions: rays.fov [rad]", rays.fov,
+            detail::require(rays.beams >= 1, "PathRewardOptions: rays.beams", rays.beams, ">= 1");
+            detail::require(rays.fov > 0.0 && rays.fov <= kTwoPi + 1e-12, "PathRewardOptions: rays.fov [rad]", rays.fov,
                     "in (0, 2 pi]");
-            require(rays.maxRange > 0.0 && std::isfinite(rays.maxRange), "PathRewardOptions: rays.maxRange [m]",
+            detail::require(rays.maxRange > 0.0 && std::isfinite(rays.maxRange), "PathRewardOptions: rays.maxRange [m]",
                     rays.maxRange, "> 0, finite");
-            require(std::isfinite(rays.yaw), "PathRewardOptions: rays.yaw [rad]", rays.yaw, "finite");
-            require(latticeCells >= 1, "PathRewardOptions: latticeCells", latticeCells, ">= 1");
-            require(fastBeams >= 0, "PathRewardOptions: fastBeams", fastBeams, ">= 0");
-            require(headingBins >= 1, "PathRewardOptions: headingBins", headingBins, ">= 1");
-            require(maxCacheBytes > 0, "PathRewardOptions: maxCacheBytes", static_cast<double>(maxCacheBytes), "> 0");
+            detail::require(std::isfinite(rays.yaw), "PathRewardOptions: rays.yaw [rad]", rays.yaw, "finite");
+            detail::require(latticeCells >= 1, "PathRewardOptions: latticeCells", latticeCells, ">= 1");
+            detail::require(fastBeams >= 0, "PathRewardOptions: fastBeams", fastBeams, ">= 0");
+            detail::require(headingBins >= 1, "PathRewardOptions: headingBins", headingBins, ">= 1");
+            detail::require(maxCacheBytes > 0, "PathRewardOptions: maxCacheBytes", static_cast<double>(maxCacheBytes), "> 0");
         }
 
         PathReward::PathReward(const OccupancyGrid &grid, const PathRewardOptions &options)
@@ -565,9 +555,9 @@ namespace srm
             if (input.getStateCount() < 2)
                 throw InvalidArgument("PathConstraints: the input path has " + std::to_string(input.getStateCount()) +
                                       " states, at least 2 are needed");
-            require(maxTurningAngle >= 0.0 && maxTurningAngle <= M_PI, "PathConstraints: maxTurningAngle [rad]",
+            detail::require(maxTurningAngle >= 0.0 && maxTurningAngle <= M_PI, "PathConstraints: maxTurningAngle [rad]",
                     maxTurningAngle, "in [0, pi]");
-            require(lengthBound >= 0.0 && std::isfinite(lengthBound), "PathConstraints: lengthBound [m]", lengthBound,
+            detail::require(lengthBound >= 0.0 && std::isfinite(lengthBound), "PathConstraints: lengthBound [m]", lengthBound,
                     ">= 0, finite");
             planners::planarSpaceType(*si_->getStateSpace());
             input_ = planners::pathPositions(input);
@@ -658,7 +648,7 @@ namespace srm
         ompl::geometric::PathGeometric subdividePath(const ompl::geometric::PathGeometric &path,
                                                      double maxSegmentLength)
         {
-            require(maxSegmentLength >= 0.0 && std::isfinite(maxSegmentLength), "subdividePath: maxSegmentLength [m]",
+            detail::require(maxSegmentLength >= 0.0 && std::isfinite(maxSegmentLength), "subdividePath: maxSegmentLength [m]",
                     maxSegmentLength, ">= 0, finite");
             if (maxSegmentLength == 0.0 || path.getStateCount() < 2)
                 return path;

@@ -15,6 +15,7 @@
 #include <fcl/fcl.h>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
 
 namespace srm
 {
@@ -32,12 +33,6 @@ namespace srm
 
         namespace
         {
-            std::string str(double v)
-            {
-                std::ostringstream s;
-                s << v;
-                return s.str();
-            }
 
             bool finite(const Position &p)
             {
@@ -55,7 +50,7 @@ namespace srm
         Footprint Footprint::disc(double radius)
         {
             if (!(radius > 0.0) || !std::isfinite(radius))
-                throw InvalidArgument("Footprint::disc: radius must be positive and finite, got " + str(radius));
+                throw InvalidArgument("Footprint::disc: radius must be positive and finite, got " + detail::formatNumber(radius));
             Footprint f;
             f.kind_ = Kind::Disc;
             f.radius_ = radius;
@@ -66,9 +61,9 @@ namespace srm
         {
             if (!(length > 0.0) || !std::isfinite(length) || !(width > 0.0) || !std::isfinite(width))
                 throw InvalidArgument("Footprint::rectangle: length and width must be positive and finite, got " +
-                                      str(length) + " x " + str(width));
+                                      detail::formatNumber(length) + " x " + detail::formatNumber(width));
             if (!finite(center))
-                throw InvalidArgument("Footprint::rectangle: centre (" + str(center.x()) + ", " + str(center.y()) +
+                throw InvalidArgument("Footprint::rectangle: centre (" + detail::formatNumber(center.x()) + ", " + detail::formatNumber(center.y()) +
                                       ") is not finite");
             Footprint f;
             f.kind_ = Kind::Rectangle;
@@ -100,13 +95,13 @@ namespace srm
                 const double c = cross(e0, e1);
                 if (!(c > 0.0))
                     throw InvalidArgument("Footprint::polygon: the polygon is not strictly convex at vertex " +
-                                          std::to_string((i + 1) % n) + " (" + str(vertices[(i + 1) % n].x()) + ", " +
-                                          str(vertices[(i + 1) % n].y()) + ")");
+                                          std::to_string((i + 1) % n) + " (" + detail::formatNumber(vertices[(i + 1) % n].x()) + ", " +
+                                          detail::formatNumber(vertices[(i + 1) % n].y()) + ")");
                 turning += std::atan2(c, e0.dot(e1));
             }
             if (std::abs(turning - 2.0 * M_PI) > 1e-6)
                 throw InvalidArgument("Footprint::polygon: the polygon intersects itself (total turning " +
-                                      str(turning) + " rad)");
+                                      detail::formatNumber(turning) + " rad)");
             Footprint f;
             f.kind_ = Kind::Polygon;
             f.vertices_ = std::move(vertices);

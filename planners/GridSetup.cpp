@@ -17,6 +17,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
 #include "srm/MapIO.h"
 #include "srm/RayTracing.h"
 #include "srm/planners/GridMotionValidator.h"
@@ -33,12 +34,6 @@ namespace srm
 
         namespace
         {
-            std::string str(double v)
-            {
-                std::ostringstream s;
-                s << v;
-                return s.str();
-            }
 
             /** \brief Number of invalid samples of the path's centre line; \a isObstacle(cell) for cells inside. */
             template <class ObstacleTest>
@@ -47,10 +42,10 @@ namespace srm
             {
                 if (!(step > 0.0) || !std::isfinite(step))
                     throw InvalidArgument("countInvalidPathSamples: step must be positive and finite, got " +
-                                          str(step));
+                                          detail::formatNumber(step));
                 if (!(robotRadius >= 0.0) || !(tolerance >= 0.0))
-                    throw InvalidArgument("countInvalidPathSamples: robot radius " + str(robotRadius) +
-                                          " and tolerance " + str(tolerance) + " must be >= 0");
+                    throw InvalidArgument("countInvalidPathSamples: robot radius " + detail::formatNumber(robotRadius) +
+                                          " and tolerance " + detail::formatNumber(tolerance) + " must be >= 0");
                 const double required = robotRadius - tolerance;
                 const int window = static_cast<int>(std::ceil(robotRadius / g.resolution)) + 1;
                 auto invalid = [&](const Position &p)
@@ -92,7 +87,7 @@ namespace srm
         {
             if (!(options.checkingStep >= 0.0) || !std::isfinite(options.checkingStep))
                 throw InvalidArgument("makeGridSetup: checkingStep must be finite and >= 0, got " +
-                                      str(options.checkingStep));
+                                      detail::formatNumber(options.checkingStep));
             const GridGeometry &g = map.geometry();
             ompl::base::RealVectorBounds bounds(2);
             bounds.setLow(0, g.origin.x());

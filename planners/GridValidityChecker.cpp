@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
 #include "srm/MapIO.h"
 
 namespace srm
@@ -18,20 +19,14 @@ namespace srm
     {
         namespace
         {
-            std::string str(double v)
-            {
-                std::ostringstream s;
-                s << v;
-                return s.str();
-            }
 
             void checkGeometry(const GridGeometry &g, const char *who)
             {
                 if (g.width <= 0 || g.height <= 0 || !(g.resolution > 0.0) || !std::isfinite(g.resolution) ||
                     !std::isfinite(g.origin.x()) || !std::isfinite(g.origin.y()))
                     throw InvalidArgument(std::string(who) + ": invalid grid geometry (" + std::to_string(g.width) +
-                                          " x " + std::to_string(g.height) + " cells, resolution " + str(g.resolution) +
-                                          " m, origin (" + str(g.origin.x()) + ", " + str(g.origin.y()) + "))");
+                                          " x " + std::to_string(g.height) + " cells, resolution " + detail::formatNumber(g.resolution) +
+                                          " m, origin (" + detail::formatNumber(g.origin.x()) + ", " + detail::formatNumber(g.origin.y()) + "))");
             }
         }  // namespace
 
@@ -44,7 +39,7 @@ namespace srm
                                       " obstacle flags for a grid of " + std::to_string(geometry.cellCount()) +
                                       " cells");
             if (!(maxDistance > 0.0))
-                throw InvalidArgument("GridMap: maxDistance must be > 0, got " + str(maxDistance));
+                throw InvalidArgument("GridMap: maxDistance must be > 0, got " + detail::formatNumber(maxDistance));
             auto flags = std::make_shared<const std::vector<std::uint8_t>>(std::move(obstacles));
             auto field = std::make_shared<DistanceField>(geometry, maxDistance);
             const std::vector<std::uint8_t> &f = *flags;
@@ -121,11 +116,11 @@ namespace srm
         {
             if (!(robotRadius >= 0.0) || !std::isfinite(robotRadius))
                 throw InvalidArgument("GridValidityChecker: robot radius must be finite and >= 0, got " +
-                                      str(robotRadius));
+                                      detail::formatNumber(robotRadius));
             if (map_.distanceField().maxDistance() < robotRadius)
                 throw InvalidArgument("GridValidityChecker: the distance field is truncated at " +
-                                      str(map_.distanceField().maxDistance()) + " m, below the robot radius " +
-                                      str(robotRadius) + " m");
+                                      detail::formatNumber(map_.distanceField().maxDistance()) + " m, below the robot radius " +
+                                      detail::formatNumber(robotRadius) + " m");
             specs_.clearanceComputationType = ompl::base::StateValidityCheckerSpecs::APPROXIMATE;
             specs_.hasValidDirectionComputation = false;
             // The threshold of isCellValidUnchecked(), found with distance()'s own arithmetic so that both agree.

@@ -1,5 +1,6 @@
 # srm_core: maps, ray casting, entropy, map files. No OMPL in its interfaces.
 add_library(srm_core
+    Format.cpp
     OccupancyGrid.cpp
     DistanceField.cpp
     Image.cpp

@@ -13,7 +13,7 @@ set_target_properties(bench_roadmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJEC
 
 # Side-by-side planner comparison (the paper's Table I): SRM on the exploration road map vs RRT*.
 add_executable(srm_vs_rrtstar srm_vs_rrtstar.cpp)
-target_link_libraries(srm_vs_rrtstar PRIVATE srm_planners srm_evaluation)
+target_link_libraries(srm_vs_rrtstar PRIVATE srm_planners srm_evaluation CLI11::CLI11)
 srm_set_warnings(srm_vs_rrtstar)
 set_target_properties(srm_vs_rrtstar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -50,9 +50,10 @@ if(SRM_BUILD_TESTS)
     add_test(NAME smoke_srm_vs_rrtstar COMMAND srm_vs_rrtstar --queries 2 --maps map1 --csv
         ${CMAKE_CURRENT_BINARY_DIR}/smoke_srm_vs_rrtstar.csv)
     add_test(NAME smoke_srm_vs_rrtstar_bad_option COMMAND srm_vs_rrtstar --fraction 2)
-    set_tests_properties(smoke_srm_vs_rrtstar_bad_option PROPERTIES WILL_FAIL TRUE)
+    add_test(NAME smoke_srm_vs_rrtstar_bad_map COMMAND srm_vs_rrtstar --maps map1,map9)
+    set_tests_properties(smoke_srm_vs_rrtstar_bad_option smoke_srm_vs_rrtstar_bad_map PROPERTIES WILL_FAIL TRUE)
     set_tests_properties(smoke_bench_occupancy_grid smoke_bench_roadmap smoke_srm_vs_rrtstar
-        smoke_srm_vs_rrtstar_bad_option PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
+        smoke_srm_vs_rrtstar_bad_option smoke_srm_vs_rrtstar_bad_map PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
     add_test(NAME smoke_bench_frontiers COMMAND bench_frontiers --maps map1 --stride 50 --csv
         ${CMAKE_CURRENT_BINARY_DIR}/smoke_frontiers.csv)
     set_tests_properties(smoke_bench_frontiers PROPERTIES LABELS benchmark-smoke TIMEOUT 300)

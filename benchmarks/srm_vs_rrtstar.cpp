@@ -30,9 +30,10 @@
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -97,67 +98,46 @@ namespace
         return ompl::time::seconds(ompl::time::now() - start);
     }
 
-    int usage(const char *argv0)
-    {
-        std::fprintf(stderr,
-                     "usage: %s [--queries N] [--runs N] [--fraction F in (0,1]] [--seed S] [--maps a,b] [--bridge R] "
-                     "[--neighbours R] [--no-settle] [--csv FILE]\n",
-                     argv0);
-        return 2;
-    }
 }  // namespace
 
 int main(int argc, char **argv)
 {
     Options opt;
-    for (int i = 1; i < argc; ++i)
+    CLI::App app{"SRM query vs RRT* first solution on exploration snapshots (the paper's Table I)"};
+    app.add_option("--queries", opt.queries, "Queries per map (pairs RRT* solves)")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    app.add_option("--runs", opt.runs, "Runs per query and planner; the median is kept")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    app.add_option("--fraction", opt.fraction, "Tour fraction of the snapshot, in (0, 1]")
+        ->check(CLI::Range(1e-9, 1.0))
+        ->capture_default_str();
+    app.add_option("--seed", opt.seed, "Seed of OMPL's RNG and of the query choice")->capture_default_str();
+    app.add_option("--maps", opt.maps, "Embedded maps")->delimiter(',')->capture_default_str();
+    app.add_option("--bridge", opt.roadMap.bridgeRadius, "Road map's bridge radius during the exploration [m]")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--neighbours", opt.roadMap.neighbourRadius, "Road map's neighbour radius [m] (0: none)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    bool noSettle = false;
+    app.add_flag("--no-settle", noSettle, "Leave every edge through unknown space to lazy validation (the paper's rule)");
+    app.add_option("--csv", opt.csv, "One row per query (written to FILE.tmp, then renamed)");
+    try
     {
-        const std::string a = argv[i];
-        if (a == "--no-settle")
-        {
-            opt.settle = false;
-            continue;
-        }
-        if (i + 1 >= argc)
-            return usage(argv[0]);
-        const std::string v = argv[++i];
-        try
-        {
-            if (a == "--queries")
-                opt.queries = std::stoi(v);
-            else if (a == "--fraction")
-                opt.fraction = std::stod(v);
-            else if (a == "--seed")
-                opt.seed = static_cast<unsigned int>(std::stoul(v));
-            else if (a == "--bridge")
-                opt.roadMap.bridgeRadius = std::stod(v);
-            else if (a == "--neighbours")
-                opt.roadMap.neighbourRadius = std::stod(v);
-            else if (a == "--csv")
-                opt.csv = v;
-            else if (a == "--runs")
-                opt.runs = std::stoi(v);
-            else if (a == "--maps")
-            {
-                opt.maps.clear();
-                std::stringstream ss(v);
-                for (std::string m; std::getline(ss, m, ',');)
-                    opt.maps.push_back(m);
-            }
-            else
-                return usage(argv[0]);
-        }
-        catch (const std::exception &)
-        {
-            std::fprintf(stderr, "%s: bad value '%s' for %s\n", argv[0], v.c_str(), a.c_str());
-            return 2;
-        }
+        app.parse(argc, argv);
     }
-    if (opt.queries < 1 || opt.runs < 1 || !(opt.fraction > 0.0 && opt.fraction <= 1.0))
-        return usage(argv[0]);
+    catch (const CLI::ParseError &e)
+    {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    opt.settle = !noSettle;
     try
     {
         opt.roadMap.validate();
+        for (const auto &m : opt.maps)
+            ev::renderEmbeddedMap(m, 0.05);  // an unknown name fails here, before any work
     }
     catch (const std::exception &e)
     {

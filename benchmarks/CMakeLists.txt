@@ -19,7 +19,7 @@ set_target_properties(srm_vs_rrtstar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 
 # Frontier detection along the scripted tour (the paper's Fig. 6): SRM with / without pruning vs WFD and naive.
 add_executable(bench_frontiers bench_frontiers.cpp)
-target_link_libraries(bench_frontiers PRIVATE srm_evaluation)
+target_link_libraries(bench_frontiers PRIVATE srm_evaluation CLI11::CLI11)
 srm_set_warnings(bench_frontiers)
 set_target_properties(bench_frontiers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -56,7 +56,10 @@ if(SRM_BUILD_TESTS)
         smoke_srm_vs_rrtstar_bad_option smoke_srm_vs_rrtstar_bad_map PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
     add_test(NAME smoke_bench_frontiers COMMAND bench_frontiers --maps map1 --stride 50 --csv
         ${CMAKE_CURRENT_BINARY_DIR}/smoke_frontiers.csv)
-    set_tests_properties(smoke_bench_frontiers PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
+    add_test(NAME smoke_bench_frontiers_bad_option COMMAND bench_frontiers --seed -3)
+    set_tests_properties(smoke_bench_frontiers_bad_option PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_bench_frontiers smoke_bench_frontiers_bad_option PROPERTIES LABELS benchmark-smoke
+        TIMEOUT 300)
     add_test(NAME smoke_bench_path_optimization COMMAND bench_path_optimization --paths 2 --maps map1 --fractions 0.3
         --cem-iterations 3 --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_path_optimization.csv)
     add_test(NAME smoke_bench_path_optimization_bad_option COMMAND bench_path_optimization --lambda -1)

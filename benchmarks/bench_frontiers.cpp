@@ -31,6 +31,10 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "CliChecks.h"
+
 #include <ompl/util/Console.h>
 
 #include "srm/FrontierDetector.h"
@@ -57,14 +61,6 @@ namespace
         std::string csv;
         std::string snapshotPng;
     };
-
-    int usage(const char *argv0, const std::string &why)
-    {
-        std::fprintf(stderr, "%s: %s\nusage: %s [--maps map1,map2,...] [--stride K >= 1] [--seed S] [--csv FILE] "
-                             "[--snapshot-png FILE]\n",
-                     argv0, why.c_str(), argv0);
-        return 2;
-    }
 
     struct Variant
     {
@@ -187,53 +183,28 @@ namespace
 int main(int argc, char **argv)
 {
     Options opt;
-    for (int i = 1; i < argc; ++i)
+    CLI::App app{"Frontier detection along the scripted tours: SRM with / without pruning vs WFD and naive"};
+    app.add_option("--maps", opt.maps, "Embedded maps")
+        ->delimiter(',')
+        ->check(CLI::Validator(
+            [](std::string &m) { return ev::isEmbeddedMap(m) ? std::string() : "unknown map '" + m + "'"; },
+            "MAP"))
+        ->capture_default_str();
+    app.add_option("--stride", opt.stride, "Detect every K-th pose of the tour")
+        ->check(CLI::Range(1L, 1000000L))
+        ->capture_default_str();
+    app.add_option("--seed", opt.seed, "Seed of the laser noise")
+        ->check(srm::benchmarks::nonNegativeInteger)
+        ->capture_default_str();
+    app.add_option("--csv", opt.csv, "One row per detection (written to FILE.tmp, then renamed)");
+    app.add_option("--snapshot-png", opt.snapshotPng, "Picture of the detectors' frontiers at one snapshot");
+    try
     {
-        const std::string a = argv[i];
-        if (a != "--maps" && a != "--stride" && a != "--seed" && a != "--csv" && a != "--snapshot-png")
-            return usage(argv[0], "unknown option '" + a + "'");
-        if (i + 1 >= argc)
-            return usage(argv[0], "missing value for " + a);
-        const std::string v = argv[++i];
-        try
-        {
-            std::size_t used = 0;
-            if (a == "--stride")
-            {
-                opt.stride = std::stol(v, &used);
-                if (used != v.size() || opt.stride < 1)
-                    return usage(argv[0], "bad value '" + v + "' for --stride");
-            }
-            else if (a == "--seed")
-            {
-                if (!v.empty() && v[0] == '-')
-                    return usage(argv[0], "bad value '" + v + "' for --seed");
-                opt.seed = std::stoul(v, &used);
-                if (used != v.size())
-                    return usage(argv[0], "bad value '" + v + "' for --seed");
-            }
-            else if (a == "--csv")
-                opt.csv = v;
-            else if (a == "--snapshot-png")
-                opt.snapshotPng = v;
-            else
-            {
-                opt.maps.clear();
-                std::stringstream ss(v);
-                for (std::string m; std::getline(ss, m, ',');)
-                {
-                    if (!ev::isEmbeddedMap(m))
-                        return usage(argv[0], "unknown map '" + m + "'");
-                    opt.maps.push_back(m);
-                }
-                if (opt.maps.empty())
-                    return usage(argv[0], "empty --maps");
-            }
-        }
-        catch (const std::exception &)
-        {
-            return usage(argv[0], "bad value '" + v + "' for " + a);
-        }
+        app.parse(argc, argv);
+    }
+    catch (const CLI::ParseError &e)
+    {
+        return app.exit(e) == 0 ? 0 : 2;
     }
 
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);

@@ -35,6 +35,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "CliChecks.h"
+
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -113,7 +115,9 @@ int main(int argc, char **argv)
     app.add_option("--fraction", opt.fraction, "Tour fraction of the snapshot, in (0, 1]")
         ->check(CLI::Range(1e-9, 1.0))
         ->capture_default_str();
-    app.add_option("--seed", opt.seed, "Seed of OMPL's RNG and of the query choice")->capture_default_str();
+    app.add_option("--seed", opt.seed, "Seed of OMPL's RNG and of the query choice")
+        ->check(srm::benchmarks::nonNegativeInteger)
+        ->capture_default_str();
     app.add_option("--maps", opt.maps, "Embedded maps")->delimiter(',')->capture_default_str();
     app.add_option("--bridge", opt.roadMap.bridgeRadius, "Road map's bridge radius during the exploration [m]")
         ->check(CLI::NonNegativeNumber)

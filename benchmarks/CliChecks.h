@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "srm/evaluation/EmbeddedMaps.h"
+
 namespace srm
 {
     namespace benchmarks
@@ -23,6 +25,14 @@ namespace srm
                 return std::string();
             },
             "UINT");
+
+        /** \brief CLI11 check of a map name: one of the embedded test maps (srm::evaluation::isEmbeddedMap()). */
+        inline const CLI::Validator embeddedMap(
+            [](std::string &m)
+            {
+                return srm::evaluation::isEmbeddedMap(m) ? std::string() : "unknown embedded map '" + m + "'";
+            },
+            "MAP");
     }  // namespace benchmarks
 }  // namespace srm
 

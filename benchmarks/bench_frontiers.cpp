@@ -186,9 +186,7 @@ int main(int argc, char **argv)
     CLI::App app{"Frontier detection along the scripted tours: SRM with / without pruning vs WFD and naive"};
     app.add_option("--maps", opt.maps, "Embedded maps")
         ->delimiter(',')
-        ->check(CLI::Validator(
-            [](std::string &m) { return ev::isEmbeddedMap(m) ? std::string() : "unknown map '" + m + "'"; },
-            "MAP"))
+        ->check(srm::benchmarks::embeddedMap)
         ->capture_default_str();
     app.add_option("--stride", opt.stride, "Detect every K-th pose of the tour")
         ->check(CLI::Range(1L, 1000000L))

@@ -1283,15 +1283,12 @@ int main(int argc, char **argv)
         const auto gridMap = srm::planners::GridMap::view(recorder.grid(), recorder.field());
         // The Unchecked edges the partial map decides are settled, as the exploration does before each decision.
         srm::RoadMap rm = recorder.roadMap();
-        {
-            auto probe = srm::planners::makeGridSetup(gridMap, opt.robotRadius);
-            srm::planners::settleKnownEdges(rm, recorder.grid(), *probe->getSpaceInformation());
-        }
+        auto probe = srm::planners::makeGridSetup(gridMap, opt.robotRadius);
+        srm::planners::settleKnownEdges(rm, recorder.grid(), *probe->getSpaceInformation());
 
         // Queries: pairs of distinct road-map vertices, valid states, at least minDistance apart, with a grid path.
         std::vector<Query> queries;
         {
-            auto probe = srm::planners::makeGridSetup(gridMap, opt.robotRadius);
             const auto si = probe->getSpaceInformation();
             const auto checker =
                 std::dynamic_pointer_cast<srm::planners::GridValidityChecker>(si->getStateValidityChecker());

@@ -118,7 +118,10 @@ int main(int argc, char **argv)
     app.add_option("--seed", opt.seed, "Seed of OMPL's RNG and of the query choice")
         ->check(srm::benchmarks::nonNegativeInteger)
         ->capture_default_str();
-    app.add_option("--maps", opt.maps, "Embedded maps")->delimiter(',')->capture_default_str();
+    app.add_option("--maps", opt.maps, "Embedded maps")
+        ->delimiter(',')
+        ->check(srm::benchmarks::embeddedMap)
+        ->capture_default_str();
     app.add_option("--bridge", opt.roadMap.bridgeRadius, "Road map's bridge radius during the exploration [m]")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
@@ -140,8 +143,6 @@ int main(int argc, char **argv)
     try
     {
         opt.roadMap.validate();
-        for (const auto &m : opt.maps)
-            ev::renderEmbeddedMap(m, 0.05);  // an unknown name fails here, before any work
     }
     catch (const std::exception &e)
     {

@@ -889,9 +889,9 @@ struct srm::planners::SRM::Impl
         {
             if (i == near.size())
             {
-                if (near.size() < k || i >= 2 * k)
-                    break;  // the road map has no more vertices, or none of the 2k nearest is free
-                nearestK(p, 2 * k, near);
+                if (near.size() < k)
+                    break;  // the road map has no more vertices
+                nearestK(p, 2 * k, near);  // none of the k nearest is free: look further
                 if (i == near.size())
                     break;
             }

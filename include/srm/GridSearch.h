@@ -30,7 +30,8 @@ namespace srm
 
         @par Search
         Dijkstra from one or more source cells (whose own passability is not asked), or A* with the octile distance
-        to the nearest target cell as heuristic (admissible and consistent for these moves). Ties in the queue go to
+        to the nearest target cell as heuristic (admissible and consistent for these moves) when there are at most
+        MAX_HEURISTIC_TARGETS targets. Ties in the queue go to
         the smaller cost so far, then the smaller linear index. With targets, the search stops when the
         stopAfterTargets-th target cell is settled (all of them by default); without, it settles every reachable
         cell. Distances and parents of the last search stay readable until the next one; the buffers are reused,
@@ -43,6 +44,8 @@ namespace srm
     public:
         /** \brief "No cell": parent of a source or of an unreached cell. */
         static constexpr std::size_t NONE = std::numeric_limits<std::size_t>::max();
+        /** \brief With more targets than this, the search is Dijkstra rather than A*. */
+        static constexpr std::size_t MAX_HEURISTIC_TARGETS = 8;
 
         explicit GridSearch(const GridGeometry &geometry) : g_(geometry)
         {
@@ -68,9 +71,12 @@ namespace srm
             isTarget_.assign(targets.empty() ? 0 : n, 0);
             for (const std::size_t t : targets)
                 isTarget_[t] = 1;
+            // The heuristic is a minimum over the targets, computed at every push: with many targets it costs more
+            // than it saves, and the search is Dijkstra (the same distances).
             targetCells_.clear();
-            for (const std::size_t t : targets)
-                targetCells_.push_back(g_.fromLinear(t));
+            if (targets.size() <= MAX_HEURISTIC_TARGETS)
+                for (const std::size_t t : targets)
+                    targetCells_.push_back(g_.fromLinear(t));
             const double res = g_.resolution, diag = std::sqrt(2.0) * g_.resolution;
             auto heuristic = [&](const Index &c)
             {

@@ -24,14 +24,15 @@ srm_set_warnings(bench_frontiers)
 set_target_properties(bench_frontiers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # Informative path optimization side by side (the paper's Fig. 9): input, PathSimplifier, NLopt, CEM.
-add_executable(bench_path_optimization bench_path_optimization.cpp)
-target_link_libraries(bench_path_optimization PRIVATE srm_optimization srm_evaluation)
+add_executable(bench_path_optimization bench_path_optimization.cpp PathOptimizationReport.cpp)
+target_link_libraries(bench_path_optimization PRIVATE srm_optimization srm_evaluation CLI11::CLI11)
 srm_set_warnings(bench_path_optimization)
 set_target_properties(bench_path_optimization PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # SRM vs OMPL planners with ompl::tools::Benchmark: one OMPL benchmark log per query (scripts/ompl_benchmark_db.sh).
-add_executable(srm_ompl_benchmark ompl_benchmark.cpp)
-target_link_libraries(srm_ompl_benchmark PRIVATE srm_planners srm_evaluation)
+add_executable(srm_ompl_benchmark ompl_benchmark.cpp OmplBenchmarkPlanners.cpp OmplBenchmarkExploration.cpp
+    OmplBenchmarkStatic.cpp OmplBenchmarkSummary.cpp)
+target_link_libraries(srm_ompl_benchmark PRIVATE srm_planners srm_evaluation CLI11::CLI11)
 # The public real maps of --static (optional: skipped when the folder is absent, see ../shared/maps/real/SOURCES.md).
 target_compile_definitions(srm_ompl_benchmark PRIVATE SRM_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps/real")
 srm_set_warnings(srm_ompl_benchmark)
@@ -39,7 +40,7 @@ set_target_properties(srm_ompl_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${P
 
 # Full explorations (issue 6 section 6, the paper's Fig. 8 / Tables I and II): strategies x maps x seeds.
 add_executable(bench_exploration bench_exploration.cpp)
-target_link_libraries(bench_exploration PRIVATE srm_evaluation)
+target_link_libraries(bench_exploration PRIVATE srm_evaluation CLI11::CLI11)
 srm_set_warnings(bench_exploration)
 set_target_properties(bench_exploration PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -63,22 +64,41 @@ if(SRM_BUILD_TESTS)
     add_test(NAME smoke_bench_path_optimization COMMAND bench_path_optimization --paths 2 --maps map1 --fractions 0.3
         --cem-iterations 3 --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_path_optimization.csv)
     add_test(NAME smoke_bench_path_optimization_bad_option COMMAND bench_path_optimization --lambda -1)
-    set_tests_properties(smoke_bench_path_optimization_bad_option PROPERTIES WILL_FAIL TRUE)
-    set_tests_properties(smoke_bench_path_optimization smoke_bench_path_optimization_bad_option PROPERTIES
-        LABELS benchmark-smoke TIMEOUT 300)
+    add_test(NAME smoke_bench_path_optimization_help COMMAND bench_path_optimization --help)
+    add_test(NAME smoke_bench_path_optimization_bad_fraction COMMAND bench_path_optimization --fractions 0.2,1.5)
+    add_test(NAME smoke_bench_path_optimization_bad_map COMMAND bench_path_optimization --maps map1,map9)
+    set_tests_properties(smoke_bench_path_optimization_bad_option smoke_bench_path_optimization_bad_fraction
+        smoke_bench_path_optimization_bad_map PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_bench_path_optimization smoke_bench_path_optimization_bad_option
+        smoke_bench_path_optimization_help smoke_bench_path_optimization_bad_fraction
+        smoke_bench_path_optimization_bad_map PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
     add_test(NAME smoke_bench_exploration COMMAND bench_exploration --maps map1 --seeds 1 --strategies srm,nearest
         --quiet --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_exploration.csv)
     add_test(NAME smoke_bench_exploration_bad_option COMMAND bench_exploration --strategies srm,frontier)
-    set_tests_properties(smoke_bench_exploration_bad_option PROPERTIES WILL_FAIL TRUE)
-    set_tests_properties(smoke_bench_exploration smoke_bench_exploration_bad_option PROPERTIES
+    add_test(NAME smoke_bench_exploration_help COMMAND bench_exploration --help)
+    add_test(NAME smoke_bench_exploration_bad_seeds COMMAND bench_exploration --seeds -3)
+    add_test(NAME smoke_bench_exploration_bad_resolution COMMAND bench_exploration --resolution nan)
+    set_tests_properties(smoke_bench_exploration_bad_option smoke_bench_exploration_bad_seeds
+        smoke_bench_exploration_bad_resolution PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_bench_exploration smoke_bench_exploration_bad_option smoke_bench_exploration_help
+        smoke_bench_exploration_bad_seeds smoke_bench_exploration_bad_resolution PROPERTIES
         LABELS benchmark-smoke TIMEOUT 300)
     add_test(NAME smoke_srm_ompl_benchmark COMMAND srm_ompl_benchmark --maps map1 --queries 1 --runs 1 --time 0.1
         --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark)
     add_test(NAME smoke_srm_ompl_benchmark_bad_option COMMAND srm_ompl_benchmark --maps map9 --out
         ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_bad)
-    set_tests_properties(smoke_srm_ompl_benchmark_bad_option PROPERTIES WILL_FAIL TRUE)
-    set_tests_properties(smoke_srm_ompl_benchmark smoke_srm_ompl_benchmark_bad_option PROPERTIES
-        LABELS benchmark-smoke TIMEOUT 300)
+    add_test(NAME smoke_srm_ompl_benchmark_help COMMAND srm_ompl_benchmark --help)
+    add_test(NAME smoke_srm_ompl_benchmark_bad_runs COMMAND srm_ompl_benchmark --runs -3 --out
+        ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_bad)
+    add_test(NAME smoke_srm_ompl_benchmark_bad_time COMMAND srm_ompl_benchmark --time inf --out
+        ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_bad)
+    add_test(NAME smoke_srm_ompl_benchmark_bad_planner COMMAND srm_ompl_benchmark --planners SRM,RRT --out
+        ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_bad)
+    set_tests_properties(smoke_srm_ompl_benchmark_bad_option smoke_srm_ompl_benchmark_bad_runs
+        smoke_srm_ompl_benchmark_bad_time smoke_srm_ompl_benchmark_bad_planner PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_srm_ompl_benchmark smoke_srm_ompl_benchmark_bad_option smoke_srm_ompl_benchmark_help
+        smoke_srm_ompl_benchmark_bad_runs smoke_srm_ompl_benchmark_bad_time smoke_srm_ompl_benchmark_bad_planner
+        PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
     add_test(NAME smoke_srm_ompl_benchmark_static COMMAND srm_ompl_benchmark --problems grid_walls,circles,map1
         --queries 1 --runs 1 --time 0.1 --warmup 2 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_static
         --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_ompl_benchmark_static.csv)

@@ -19,8 +19,8 @@
 //
 // Runs are sequential (measured compute times enter the mission time; parallel runs on a shared machine would
 // inflate them). --csv FILE: one row per run, written to FILE.partial as the runs finish and renamed to FILE at the
-// end. Exit status: 0, 2 for bad options (with a message and the usage), 1 for a failed run, 3 when an executed
-// trajectory collided with the ground truth.
+// end. Exit status: 0, 2 for bad options (with a message), 1 for a failed run, 3 when an executed
+// trajectory collided with the ground truth. Options: --help (CLI11).
 
 #include <algorithm>
 #include <chrono>
@@ -35,6 +35,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include <ompl/util/Console.h>
 
 #include "srm/Exceptions.h"
@@ -45,26 +47,12 @@
 #include "srm/evaluation/World.h"
 #include "srm/planners/ExplorationStrategy.h"
 
+#include "CliChecks.h"
+
 namespace ev = srm::evaluation;
 
 namespace
 {
-    const char *const usageText =
-        "usage: bench_exploration [--maps map1,map2,map3,map4] [--seeds N] [--seed FIRST]\n"
-        "                         [--strategies srm,nearest,maxent,combined] [--resolution R] [--time-limit S]\n"
-        "                         [--csv FILE] [--quiet]\n"
-        "       bench_exploration --table-i [--planners srm,rrtstar,grid,rrtconnect] [--maps ...] [--seeds N] ...\n"
-        "  --maps        embedded test maps (map1..map4), comma-separated (default all four)\n"
-        "  --seeds       runs per map and strategy (planner), seeds FIRST..FIRST+N-1, 1..1000 (default 5)\n"
-        "  --seed        first seed (default 1)\n"
-        "  --strategies  srm, nearest, maxent, combined (default all four; not with --table-i)\n"
-        "  --planners    with --table-i: srm, grid, rrtstar, rrtconnect, prmstar (default srm,rrtstar,grid,rrtconnect)\n"
-        "  --table-i     the paper's Table I: strategy nearest, planner varied, per-query planning time\n"
-        "  --resolution  rendering resolution of the maps [m/cell], 0.02..0.5 (default 0.05)\n"
-        "  --time-limit  mission time limit of a run [s], 1..1e6 (default 3600)\n"
-        "  --csv         one row per run\n"
-        "  --quiet       no line per run on stderr\n";
-
     struct Options
     {
         std::vector<std::string> maps{"map1", "map2", "map3", "map4"};
@@ -81,155 +69,113 @@ namespace
         bool plannersGiven{false};
     };
 
-    struct BadOption
-    {
-        std::string why;
-    };
-
-    std::vector<std::string> splitList(const std::string &option, const std::string &text)
-    {
-        std::vector<std::string> out;
-        std::stringstream in(text);
-        std::string item;
-        while (std::getline(in, item, ','))
+    /** \brief CLI11 check of a strategy name: one createStrategy() knows. */
+    const CLI::Validator strategyName(
+        [](std::string &s)
         {
-            if (item.empty())
-                throw BadOption{option + ": empty name in '" + text + "'"};
-            if (std::find(out.begin(), out.end(), item) != out.end())
-                throw BadOption{option + ": '" + item + "' given twice"};
-            out.push_back(item);
-        }
-        if (out.empty())
-            throw BadOption{option + ": no names in '" + text + "'"};
-        return out;
-    }
+            try
+            {
+                srm::planners::createStrategy(s);
+            }
+            catch (const srm::Exception &e)
+            {
+                return std::string(e.what());
+            }
+            return std::string();
+        },
+        "STRATEGY");
 
-    double parseNumber(const std::string &option, const std::string &text, double lo, double hi)
+    const std::set<std::string> tableIPlanners{"srm", "grid", "rrtstar", "rrtconnect", "prmstar"};
+
+    /** \brief CLI11 check of a --table-i planner name. */
+    const CLI::Validator plannerName(
+        [](std::string &p)
+        {
+            return tableIPlanners.count(p) > 0
+                       ? std::string()
+                       : "unknown planner '" + p + "' (known: srm, grid, rrtstar, rrtconnect, prmstar)";
+        },
+        "PLANNER");
+
+    /** \brief The options of the command line (CLI11). \return the exit code when the program is to stop now (0 after
+        --help, 2 for bad options, with a message on stderr), std::nullopt otherwise. */
+    std::optional<int> parseOptions(int argc, char **argv, Options &o)
     {
-        std::size_t used = 0;
-        double x = 0.0;
+        CLI::App app{"Exploration benchmark: one full exploration per map x seed x strategy (the paper's Fig. 8 / "
+                     "Table II); --table-i: strategy nearest frontier, planner varied (Table I)"};
+        app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // the last value counts
+        app.footer("Exit status: 0; 2 for bad options; 1 for a failed run; 3 when an executed trajectory collided with "
+                   "the ground truth.");
+        app.add_option("--maps", o.maps, "Embedded test maps")
+            ->delimiter(',')
+            ->check(srm::benchmarks::embeddedMap)
+            ->capture_default_str();
+        app.add_option("--seeds", o.seeds, "Runs per map and strategy (planner), seeds FIRST..FIRST+N-1")
+            ->transform(srm::benchmarks::integerIn(1, 1000))
+            ->capture_default_str();
+        app.add_option("--seed", o.firstSeed, "First seed (FIRST)")
+            ->transform(srm::benchmarks::integerIn(0, 100000000))
+            ->capture_default_str();
+        app.add_option("--strategies", o.strategies, "Strategies: srm, nearest, maxent, combined (not with --table-i)")
+            ->delimiter(',')
+            ->check(strategyName)
+            ->capture_default_str();
+        app.add_option("--planners", o.planners, "With --table-i: planners, of srm, grid, rrtstar, rrtconnect, prmstar")
+            ->delimiter(',')
+            ->check(plannerName)
+            ->capture_default_str();
+        app.add_flag("--table-i", o.tableI,
+                     "The paper's Table I: strategy nearest, planner varied, per-query planning time");
+        app.add_option("--resolution", o.resolution, "Rendering resolution of the maps [m/cell]")
+            ->transform(srm::benchmarks::finiteNumber(0.02, 0.5))
+            ->capture_default_str();
+        app.add_option("--time-limit", o.timeLimit, "Mission time limit of a run [s]")
+            ->transform(srm::benchmarks::finiteNumber(1.0, 1e6))
+            ->capture_default_str();
+        app.add_option("--csv", o.csv, "One row per run (FILE.partial as the runs finish, renamed to FILE at the end)")
+            ->check(srm::benchmarks::nonEmpty);
+        app.add_flag("--quiet", o.quiet, "No line per run on stderr");
         try
         {
-            x = std::stod(text, &used);
+            app.parse(argc, argv);
         }
-        catch (const std::exception &)
+        catch (const CLI::ParseError &e)
         {
-            used = 0;
+            return app.exit(e) == 0 ? 0 : 2;
         }
-        if (used == 0 || used != text.size() || !std::isfinite(x))
-            throw BadOption{option + ": '" + text + "' is not a number"};
-        if (x < lo || x > hi)
-        {
-            std::ostringstream s;
-            s << option << ": " << text << " is outside [" << lo << ", " << hi << "]";
-            throw BadOption{s.str()};
-        }
-        return x;
-    }
 
-    unsigned int parseCount(const std::string &option, const std::string &text, unsigned int lo, unsigned int hi)
-    {
-        const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-        if (!digits || text.size() > 9)
-            throw BadOption{option + ": '" + text + "' is not a whole number in [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "]"};
-        const unsigned long v = std::stoul(text);
-        if (v < lo || v > hi)
-            throw BadOption{option + ": " + text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                            "]"};
-        return static_cast<unsigned int>(v);
-    }
-
-    Options parseOptions(int argc, char **argv)
-    {
-        Options o;
-        for (int i = 1; i < argc; ++i)
+        const auto bad = [](const std::string &why)
         {
-            const std::string a = argv[i];
-            if (a == "--help" || a == "-h")
-                throw BadOption{};
-            if (a == "--table-i")
-            {
-                o.tableI = true;
-                continue;
-            }
-            if (a == "--quiet")
-            {
-                o.quiet = true;
-                continue;
-            }
-            static const std::set<std::string> valued{"--maps",       "--seeds",      "--seed", "--strategies",
-                                                      "--planners",   "--resolution", "--csv",  "--time-limit"};
-            if (valued.count(a) == 0)
-                throw BadOption{"unknown option '" + a + "'"};
-            if (i + 1 >= argc)
-                throw BadOption{"missing value for " + a};
-            const std::string v = argv[++i];
-            if (a == "--maps")
-            {
-                o.maps = splitList(a, v);
-                for (const auto &m : o.maps)
-                    if (!ev::isEmbeddedMap(m))
-                    {
-                        std::string known;
-                        for (const auto &n : ev::embeddedMapNames())
-                            known += (known.empty() ? "" : ", ") + n;
-                        throw BadOption{"--maps: '" + m + "' is not an embedded map (" + known + ")"};
-                    }
-            }
-            else if (a == "--seeds")
-                o.seeds = parseCount(a, v, 1, 1000);
-            else if (a == "--seed")
-                o.firstSeed = parseCount(a, v, 0, 100000000);
-            else if (a == "--strategies")
-            {
-                o.strategies = splitList(a, v);
-                o.strategiesGiven = true;
-                for (const auto &s : o.strategies)
-                    try
-                    {
-                        srm::planners::createStrategy(s);
-                    }
-                    catch (const srm::Exception &e)
-                    {
-                        throw BadOption{std::string("--strategies: ") + e.what()};
-                    }
-            }
-            else if (a == "--planners")
-            {
-                o.planners = splitList(a, v);
-                o.plannersGiven = true;
-                static const std::set<std::string> known{"srm", "grid", "rrtstar", "rrtconnect", "prmstar"};
-                for (const auto &p : o.planners)
-                    if (known.count(p) == 0)
-                        throw BadOption{"--planners: unknown planner '" + p +
-                                        "' (known: srm, grid, rrtstar, rrtconnect, prmstar)"};
-            }
-            else if (a == "--resolution")
-                o.resolution = parseNumber(a, v, 0.02, 0.5);
-            else if (a == "--time-limit")
-                o.timeLimit = parseNumber(a, v, 1.0, 1e6);
-            else if (a == "--csv")
-            {
-                if (v.empty())
-                    throw BadOption{"--csv: empty file name"};
-                o.csv = v;
-            }
+            std::fprintf(stderr, "bench_exploration: %s\nRun with --help for more information.\n", why.c_str());
+            return 2;
+        };
+        o.strategiesGiven = app.count("--strategies") > 0;
+        o.plannersGiven = app.count("--planners") > 0;
+        const std::pair<const char *, const std::vector<std::string> *> lists[] = {
+            {"--maps", &o.maps}, {"--strategies", &o.strategies}, {"--planners", &o.planners}};
+        for (const auto &[option, list] : lists)
+        {
+            if (list->empty())
+                return bad(std::string(option) + ": no names");
+            std::set<std::string> seen;
+            for (const auto &name : *list)
+                if (!seen.insert(name).second)
+                    return bad(std::string(option) + ": '" + name + "' given twice");
         }
         if (o.tableI && o.strategiesGiven)
-            throw BadOption{"--strategies: --table-i fixes the strategy to nearest frontier (vary --planners instead)"};
+            return bad("--strategies: --table-i fixes the strategy to nearest frontier (vary --planners instead)");
         if (!o.tableI && o.plannersGiven)
-            throw BadOption{"--planners needs --table-i (the default mode runs each strategy with its own planner)"};
+            return bad("--planners needs --table-i (the default mode runs each strategy with its own planner)");
         if (!o.csv.empty())
         {
             const std::filesystem::path p(o.csv);
             const std::filesystem::path parent = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
             if (!std::filesystem::is_directory(parent))
-                throw BadOption{"--csv: folder '" + parent.string() + "' does not exist"};
+                return bad("--csv: folder '" + parent.string() + "' does not exist");
             if (std::filesystem::is_directory(p))
-                throw BadOption{"--csv: '" + o.csv + "' is a folder"};
+                return bad("--csv: '" + o.csv + "' is a folder");
         }
-        return o;
+        return std::nullopt;
     }
 
     // ---- statistics ------------------------------------------------------------------------------------------
@@ -621,20 +567,8 @@ namespace
 int main(int argc, char **argv)
 {
     Options o;
-    try
-    {
-        o = parseOptions(argc, argv);
-    }
-    catch (const BadOption &e)
-    {
-        if (e.why.empty())  // --help
-        {
-            std::printf("%s", usageText);
-            return 0;
-        }
-        std::fprintf(stderr, "bench_exploration: %s\n%s", e.why.c_str(), usageText);
-        return 2;
-    }
+    if (const std::optional<int> rc = parseOptions(argc, argv, o))
+        return *rc;
 
     try
     {

@@ -18,14 +18,18 @@
 //
 //   build/bin/bench_path_optimization [--paths N] [--maps map1,...] [--fractions 0.2,0.45,0.7] [--seed S]
 //       [--lambda L] [--speed V] [--time-limit T] [--cem-samples K] [--cem-iterations K] [--cem-stddev S]
-//       [--cem-elite R] [--cem-relax SWEEPS] [--max-segment D] [--max-turn A] [--min-distance D] [--csv FILE] [--figure-dir DIR] [--figure-case K]
+//       [--cem-elite R] [--cem-relax SWEEPS] [--max-segment D] [--max-turn A] [--min-distance D] [--csv FILE]
+//       [--figure-dir DIR] [--figure-case K]         (--help lists them with their ranges and defaults)
 //
 // --figure-dir DIR writes, for one case (by default the one whose CEM information ratio is the median one; or
 // --figure-case K, the path index of the CSV), the partial map (case_grid.txt, case_meta.txt), the four paths
 // (case_paths.csv) and the optimizers' best reward after every iteration (case_convergence.csv), which
-// scripts/plot_path_optimization.py turns into the Fig. 9 PNGs.
+// scripts/plot_path_optimization.py turns into the Fig. 9 PNGs.//
+// The program's parts: PathOptimizationBench.h (options, cases), PathOptimizationReport.cpp (the summary table and the
+// figure case's files); this file: the command line (CLI11) and the cases.
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -37,6 +41,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -58,132 +64,21 @@
 #include "srm/planners/GridSetup.h"
 #include "srm/planners/GridValidityChecker.h"
 
+#include "CliChecks.h"
+#include "PathOptimizationBench.h"
+
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 namespace ev = srm::evaluation;
 namespace so = srm::optimization;
 using srm::Position;
+using namespace srm::benchmarks::pathopt;
 
 namespace
 {
-    struct Options
-    {
-        int paths{60};
-        std::vector<std::string> maps{"map1", "map2", "map3", "map4"};
-        std::vector<double> fractions{0.2, 0.45, 0.7};
-        unsigned int seed{1};
-        double lambda{0.2};
-        double speed{0.5};
-        double timeLimit{10.0};
-        int cemSamples{-1};
-        int cemIterations{-1};
-        double cemStdDev{-1.0};
-        double cemElite{-1.0};
-        double maxSegment{-1.0};
-        double maxTurn{-1.0};
-        int cemRelax{-1};
-        double minDistance{3.0};
-        double maxDistance{15.0};
-        double robotRadius{0.2};
-        double growthMargin{0.1};
-        double bridgeRadius{2.0};
-        std::string csv;
-        std::string figureDir;
-        int figureCase{-1};
-    };
-
-    constexpr int kMethods = 4;
-    const char *const kMethodNames[kMethods] = {"input", "shortcut", "nlopt", "cem"};
-    enum Method
-    {
-        Input = 0,
-        Shortcut = 1,
-        NLopt = 2,
-        Cem = 3
-    };
-
-    struct MethodResult
-    {
-        so::PathEvaluation eval;
-        double timeMs{0.0};
-        std::vector<Position> positions;
-        std::vector<double> convergence;  // best exact reward after every iteration (optimizers)
-        double maxTurn{0.0};
-    };
-
-    struct Case
-    {
-        std::string map;
-        double fraction{0.0};
-        std::size_t snapshot{0};
-        std::string kind;  // "frontier" or "random"
-        MethodResult m[kMethods];
-        so::PathOptimizationResult cem, nlopt;
-    };
-
-    struct Stats
-    {
-        double median, q1, q3;
-    };
-
-    Stats stats(std::vector<double> v)
-    {
-        if (v.empty())
-            return {std::nan(""), std::nan(""), std::nan("")};
-        std::sort(v.begin(), v.end());
-        auto at = [&v](double q) {
-            const double pos = q * static_cast<double>(v.size() - 1);
-            const auto i = static_cast<std::size_t>(pos);
-            const double f = pos - static_cast<double>(i);
-            return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
-        };
-        return {at(0.5), at(0.25), at(0.75)};
-    }
-
     double seconds(ompl::time::point start)
     {
         return ompl::time::seconds(ompl::time::now() - start);
-    }
-
-    void usage(const char *argv0)
-    {
-        std::fprintf(stderr,
-                     "usage: %s [--paths N >= 1] [--maps map1,map2,...] [--fractions F1,F2,... in (0,1]] [--seed S]\n"
-                     "          [--lambda L >= 0 /m] [--speed V > 0 m/s] [--time-limit T > 0 s per optimizer]\n"
-                     "          [--cem-samples K >= 2] [--cem-iterations K >= 1] [--cem-stddev S > 0 m]\n"
-                     "          [--cem-elite R in (0,1]] [--cem-relax SWEEPS >= 0] [--max-segment D >= 0 m]\n"
-                     "          [--max-turn A in [0,pi] rad] [--min-distance D >= 0 m]\n"
-                     "          [--csv FILE] [--figure-dir DIR] [--figure-case K >= 0]\n",
-                     argv0);
-    }
-
-    std::vector<std::string> splitList(const std::string &v)
-    {
-        std::vector<std::string> out;
-        std::stringstream ss(v);
-        for (std::string s; std::getline(ss, s, ',');)
-            if (!s.empty())
-                out.push_back(s);
-        return out;
-    }
-
-    /** \brief std::stod / std::stoi on the whole string (trailing garbage is an error). */
-    double parseDouble(const std::string &v)
-    {
-        std::size_t used = 0;
-        const double d = std::stod(v, &used);
-        if (used != v.size() || !std::isfinite(d))
-            throw std::invalid_argument(v);
-        return d;
-    }
-
-    int parseInt(const std::string &v)
-    {
-        std::size_t used = 0;
-        const int i = std::stoi(v, &used);
-        if (used != v.size())
-            throw std::invalid_argument(v);
-        return i;
     }
 
     /** \brief Every state valid and every segment valid under the setup's checkers. */
@@ -206,167 +101,102 @@ namespace
         return p;
     }
 
-    char cellChar(srm::CellState s)
+    /** \brief "%g" of \a v, for the defaults --help shows. */
+    std::string text(double v)
     {
-        switch (s)
-        {
-            case srm::CellState::Free:
-                return '.';
-            case srm::CellState::Occupied:
-                return '#';
-            case srm::CellState::Unknown:
-                break;
-        }
-        return '?';
+        std::ostringstream s;
+        s << v;
+        return s.str();
     }
 
-    bool writeFigureCase(const std::string &dir, const Case &c, std::size_t index, const srm::OccupancyGrid &grid,
-                         const ev::RenderedMap &truth, const Options &opt)
+    /** \brief The options of the command line (CLI11). \return the exit code when the program is to stop now (0 after
+        --help, 2 for bad options, with a message on stderr), std::nullopt otherwise. */
+    std::optional<int> parseOptions(int argc, char **argv, Options &opt)
     {
-        const srm::GridGeometry &g = grid.geometry();
-        std::ofstream meta(dir + "/case_meta.txt");
-        meta << "map " << c.map << "\nfraction " << c.fraction << "\ncase " << index << "\nkind " << c.kind
-             << "\nresolution " << g.resolution << "\norigin_x " << g.origin.x() << "\norigin_y " << g.origin.y()
-             << "\nwidth " << g.width << "\nheight " << g.height << "\nlambda " << opt.lambda << "\n";
-        for (int k = 0; k < kMethods; ++k)
-            meta << kMethodNames[k] << "_information " << c.m[k].eval.information << '\n'
-                 << kMethodNames[k] << "_length " << c.m[k].eval.length << '\n'
-                 << kMethodNames[k] << "_reward " << c.m[k].eval.reward << '\n';
-        // The partial map, then the ground truth; row 0 of the file is grid row 0 (the bottom, y = origin_y).
-        std::ofstream cells(dir + "/case_grid.txt");
-        for (int y = 0; y < g.height; ++y)
+        using srm::benchmarks::finiteNumber;
+        using srm::benchmarks::integerIn;
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        const so::CEMOptions cem;
+        CLI::App app{"Informative path optimization side by side (the paper's Fig. 9): the input road-map path, OMPL's "
+                     "PathSimplifier, NLopt (COBYLA) and CEM on the same partial maps and reward"};
+        app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // the last value counts
+        app.add_option("--paths", opt.paths, "Paths in all (spread over the maps and tour fractions)")
+            ->transform(integerIn(1, INT_MAX))
+            ->capture_default_str();
+        app.add_option("--maps", opt.maps, "Embedded maps")
+            ->delimiter(',')
+            ->check(srm::benchmarks::embeddedMap)
+            ->capture_default_str();
+        app.add_option("--fractions", opt.fractions, "Tour fractions of the partial maps")
+            ->delimiter(',')
+            ->transform(finiteNumber(0.0, 1.0, true, false))
+            ->capture_default_str();
+        app.add_option("--seed", opt.seed, "Seed of the laser noise, the query choice, CEM and OMPL's RNG")
+            ->transform(integerIn(0, INT_MAX))
+            ->capture_default_str();
+        app.add_option("--lambda", opt.lambda, "Reward's weight of the path length [bits/m]")
+            ->transform(finiteNumber(0.0))
+            ->capture_default_str();
+        app.add_option("--speed", opt.speed, "Robot speed for the travel time [m/s]")
+            ->transform(finiteNumber(0.0, inf, true))
+            ->capture_default_str();
+        app.add_option("--time-limit", opt.timeLimit, "Time limit per optimizer and path [s]")
+            ->transform(finiteNumber(0.0, inf, true))
+            ->capture_default_str();
+        app.add_option("--cem-samples", opt.cemSamples, "CEM's samples per iteration")
+            ->transform(integerIn(2, INT_MAX))
+            ->default_str(std::to_string(cem.samplesPerIteration));
+        app.add_option("--cem-iterations", opt.cemIterations, "CEM's iterations")
+            ->transform(integerIn(1, INT_MAX))
+            ->default_str(std::to_string(cem.iterations));
+        app.add_option("--cem-stddev", opt.cemStdDev, "CEM's initial standard deviation [m]")
+            ->transform(finiteNumber(0.0, inf, true))
+            ->default_str(text(cem.initialStdDev));
+        app.add_option("--cem-elite", opt.cemElite, "CEM's elite fraction")
+            ->transform(finiteNumber(0.0, 1.0, true, false))
+            ->default_str(text(cem.eliteFraction));
+        app.add_option("--cem-relax", opt.cemRelax, "CEM's relaxation sweeps")
+            ->transform(integerIn(0, INT_MAX))
+            ->default_str(std::to_string(cem.relaxationSweeps));
+        app.add_option("--max-segment", opt.maxSegment, "Segment subdivision of CEM and NLopt [m]")
+            ->transform(finiteNumber(0.0))
+            ->default_str(text(cem.maxSegmentLength));
+        app.add_option("--max-turn", opt.maxTurn, "Turning limit of CEM and NLopt [rad]")
+            ->transform(finiteNumber(0.0, M_PI))
+            ->default_str(text(cem.maxTurningAngle));
+        app.add_option("--min-distance", opt.minDistance, "Least distance between a path's ends [m]")
+            ->transform(finiteNumber(0.0, opt.maxDistance, false, true))
+            ->capture_default_str();
+        app.add_option("--csv", opt.csv, "One row per path (written to FILE.tmp, then renamed)")
+            ->check(srm::benchmarks::nonEmpty);
+        app.add_option("--figure-dir", opt.figureDir, "Folder of the figure case's files")
+            ->check(srm::benchmarks::nonEmpty);
+        app.add_option("--figure-case", opt.figureCase,
+                       "Path index (of the CSV) of the figure case (default: the typical one)")
+            ->transform(integerIn(0, INT_MAX));
+        try
         {
-            std::string row(static_cast<std::size_t>(g.width), '?');
-            for (int x = 0; x < g.width; ++x)
-                row[static_cast<std::size_t>(x)] = cellChar(grid.state(srm::Index(x, y)));
-            cells << row << '\n';
+            app.parse(argc, argv);
         }
-        std::ofstream gt(dir + "/case_truth.txt");
-        const srm::GridGeometry &tg = truth.map.geometry;
-        gt << tg.width << ' ' << tg.height << ' ' << tg.resolution << ' ' << tg.origin.x() << ' ' << tg.origin.y()
-           << '\n';
-        for (int y = 0; y < tg.height; ++y)
+        catch (const CLI::ParseError &e)
         {
-            std::string row(static_cast<std::size_t>(tg.width), '?');
-            for (int x = 0; x < tg.width; ++x)
-                row[static_cast<std::size_t>(x)] = cellChar(truth.map.state(srm::Index(x, y)));
-            gt << row << '\n';
+            return app.exit(e) == 0 ? 0 : 2;
         }
-        std::ofstream paths(dir + "/case_paths.csv");
-        paths << "method,index,x,y\n";
-        paths.precision(10);
-        for (int k = 0; k < kMethods; ++k)
-            for (std::size_t i = 0; i < c.m[k].positions.size(); ++i)
-                paths << kMethodNames[k] << ',' << i << ',' << c.m[k].positions[i].x() << ','
-                      << c.m[k].positions[i].y() << '\n';
-        std::ofstream conv(dir + "/case_convergence.csv");
-        conv << "method,iteration,best_reward\n";
-        conv.precision(10);
-        conv << "input,0," << c.m[Input].eval.reward << "\nshortcut,0," << c.m[Shortcut].eval.reward << '\n';
-        for (int k : {NLopt, Cem})
-            for (std::size_t i = 0; i < c.m[k].convergence.size(); ++i)
-                conv << kMethodNames[k] << ',' << i + 1 << ',' << c.m[k].convergence[i] << '\n';
-        return meta.good() && cells.good() && gt.good() && paths.good() && conv.good();
+        if (opt.maps.empty() || opt.fractions.empty())
+        {
+            std::fprintf(stderr, "%s: --maps and --fractions need at least one value\n", argv[0]);
+            return 2;
+        }
+        std::sort(opt.fractions.begin(), opt.fractions.end());
+        return std::nullopt;
     }
 }  // namespace
 
 int main(int argc, char **argv)
 {
     Options opt;
-    for (int i = 1; i < argc; ++i)
-    {
-        const std::string a = argv[i];
-        if (a == "--help" || a == "-h")
-        {
-            usage(argv[0]);
-            return 0;
-        }
-        if (i + 1 >= argc)
-        {
-            std::fprintf(stderr, "%s: %s needs a value\n", argv[0], a.c_str());
-            usage(argv[0]);
-            return 2;
-        }
-        const std::string v = argv[++i];
-        bool ok = true;
-        try
-        {
-            if (a == "--paths")
-                ok = (opt.paths = parseInt(v)) >= 1;
-            else if (a == "--maps")
-                ok = !(opt.maps = splitList(v)).empty();
-            else if (a == "--fractions")
-            {
-                opt.fractions.clear();
-                for (const auto &f : splitList(v))
-                    opt.fractions.push_back(parseDouble(f));
-                ok = !opt.fractions.empty();
-                for (const double f : opt.fractions)
-                    ok = ok && f > 0.0 && f <= 1.0;
-                std::sort(opt.fractions.begin(), opt.fractions.end());
-            }
-            else if (a == "--seed")
-            {
-                const int s = parseInt(v);
-                ok = s >= 0;
-                opt.seed = static_cast<unsigned int>(s);
-            }
-            else if (a == "--lambda")
-                ok = (opt.lambda = parseDouble(v)) >= 0.0;
-            else if (a == "--speed")
-                ok = (opt.speed = parseDouble(v)) > 0.0;
-            else if (a == "--time-limit")
-                ok = (opt.timeLimit = parseDouble(v)) > 0.0;
-            else if (a == "--cem-samples")
-                ok = (opt.cemSamples = parseInt(v)) >= 2;
-            else if (a == "--cem-iterations")
-                ok = (opt.cemIterations = parseInt(v)) >= 1;
-            else if (a == "--cem-stddev")
-                ok = (opt.cemStdDev = parseDouble(v)) > 0.0;
-            else if (a == "--cem-elite")
-                ok = (opt.cemElite = parseDouble(v)) > 0.0 && opt.cemElite <= 1.0;
-            else if (a == "--max-segment")
-                ok = (opt.maxSegment = parseDouble(v)) >= 0.0;
-            else if (a == "--cem-relax")
-                ok = (opt.cemRelax = parseInt(v)) >= 0;
-            else if (a == "--max-turn")
-                ok = (opt.maxTurn = parseDouble(v)) >= 0.0 && opt.maxTurn <= M_PI;
-            else if (a == "--min-distance")
-                ok = (opt.minDistance = parseDouble(v)) >= 0.0 && opt.minDistance < opt.maxDistance;
-            else if (a == "--csv")
-                ok = !(opt.csv = v).empty();
-            else if (a == "--figure-dir")
-                ok = !(opt.figureDir = v).empty();
-            else if (a == "--figure-case")
-                ok = (opt.figureCase = parseInt(v)) >= 0;
-            else
-            {
-                std::fprintf(stderr, "%s: unknown option %s\n", argv[0], a.c_str());
-                usage(argv[0]);
-                return 2;
-            }
-        }
-        catch (const std::exception &)
-        {
-            ok = false;
-        }
-        if (!ok)
-        {
-            std::fprintf(stderr, "%s: bad value '%s' for %s\n", argv[0], v.c_str(), a.c_str());
-            usage(argv[0]);
-            return 2;
-        }
-    }
-    const auto names = ev::embeddedMapNames();
-    for (const auto &m : opt.maps)
-        if (std::find(names.begin(), names.end(), m) == names.end())
-        {
-            std::fprintf(stderr, "%s: unknown map '%s' (embedded maps:", argv[0], m.c_str());
-            for (const auto &n : names)
-                std::fprintf(stderr, " %s", n.c_str());
-            std::fprintf(stderr, ")\n");
-            return 2;
-        }
+    if (const std::optional<int> rc = parseOptions(argc, argv, opt))
+        return *rc;
 
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
     ompl::RNG::setSeed(opt.seed);  // PathSimplifier's own RNG
@@ -628,76 +458,7 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    // Ratios to the shortest path, on queries where the shortest path gathers any information.
-    constexpr double kMinInformation = 1.0;  // [bits]
-    std::vector<std::size_t> informative;
-    for (std::size_t i = 0; i < cases.size(); ++i)
-        if (cases[i].m[Shortcut].eval.information >= kMinInformation)
-            informative.push_back(i);
-
-    std::printf("\n%zu paths (%zu with at least %.0f bit along the shortest path, used for the ratios); median "
-                "[first quartile, third quartile]\n\n",
-                cases.size(), informative.size(), kMinInformation);
-    std::printf("%-9s | %-24s | %-22s | %-24s | %-24s | %-22s | %-22s\n", "method", "information I [bits]",
-                "length l [m]", "reward C [bits]", "time [ms]", "I / I(shortcut)", "l / l(input)");
-    auto fmt = [](const Stats &s, const char *f) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, f, s.median, s.q1, s.q3);
-        return std::string(buf);
-    };
-    std::vector<Stats> ratioStats(kMethods);
-    for (int k = 0; k < kMethods; ++k)
-    {
-        std::vector<double> info, len, rew, time, ratio, lratio;
-        for (const auto &c : cases)
-        {
-            info.push_back(c.m[k].eval.information);
-            len.push_back(c.m[k].eval.length);
-            rew.push_back(c.m[k].eval.reward);
-            time.push_back(c.m[k].timeMs);
-            lratio.push_back(c.m[k].eval.length / c.m[Input].eval.length);
-        }
-        for (const std::size_t i : informative)
-            ratio.push_back(cases[i].m[k].eval.information / cases[i].m[Shortcut].eval.information);
-        ratioStats[static_cast<std::size_t>(k)] = stats(ratio);
-        std::printf("%-9s | %-24s | %-22s | %-24s | %-24s | %-22s | %-22s\n", kMethodNames[k],
-                    fmt(stats(info), "%6.0f [%5.0f, %5.0f]").c_str(), fmt(stats(len), "%5.2f [%5.2f, %5.2f]").c_str(),
-                    fmt(stats(rew), "%6.1f [%6.1f, %6.1f]").c_str(),
-                    k == Input ? "-" : fmt(stats(time), "%7.1f [%6.1f, %6.1f]").c_str(),
-                    fmt(stats(ratio), "%5.3f [%5.3f, %5.3f]").c_str(),
-                    fmt(stats(lratio), "%5.3f [%5.3f, %5.3f]").c_str());
-    }
-
-    // The aim and per-method summaries.
-    std::vector<double> cemTravel, nloptTravel;
-    std::size_t cemAbove20 = 0, cemBetterC = 0, cemImproved = 0, nloptImproved = 0, cemBeatsNlopt = 0;
-    double worstLengthExcess = -std::numeric_limits<double>::infinity();
-    for (const auto &c : cases)
-    {
-        cemTravel.push_back(c.m[Cem].timeMs * 1e-3 / (c.m[Cem].eval.length / opt.speed));
-        nloptTravel.push_back(c.m[NLopt].timeMs * 1e-3 / (c.m[NLopt].eval.length / opt.speed));
-        cemBetterC += c.m[Cem].eval.reward < c.m[Shortcut].eval.reward ? 1 : 0;
-        cemImproved += c.cem.improved ? 1 : 0;
-        nloptImproved += c.nlopt.improved ? 1 : 0;
-        cemBeatsNlopt += c.m[Cem].eval.reward < c.m[NLopt].eval.reward ? 1 : 0;
-        worstLengthExcess = std::max(worstLengthExcess, c.m[Cem].eval.length - c.m[Input].eval.length);
-    }
-    for (const std::size_t i : informative)
-        cemAbove20 +=
-            cases[i].m[Cem].eval.information >= 1.2 * cases[i].m[Shortcut].eval.information ? 1 : 0;
-    const Stats ct = stats(cemTravel), nt = stats(nloptTravel);
-    std::printf("\ncomputation time / travel time of the optimized path at %.2g m/s: CEM %.4f [%.4f, %.4f], NLopt "
-                "%.4f [%.4f, %.4f]\n",
-                opt.speed, ct.median, ct.q1, ct.q3, nt.median, nt.q1, nt.q3);
-    std::printf("CEM improved the input on %zu/%zu paths (NLopt %zu/%zu); CEM's reward beats the shortest path's on "
-                "%zu/%zu and NLopt's on %zu/%zu; CEM >= 1.2 x the shortest path's information on %zu/%zu; "
-                "max l(CEM) - l(input) = %.2g m\n",
-                cemImproved, cases.size(), nloptImproved, cases.size(), cemBetterC, cases.size(), cemBeatsNlopt,
-                cases.size(), cemAbove20, informative.size(), worstLengthExcess);
-    const Stats &cr = ratioStats[Cem];
-    std::printf("aim (median CEM information >= 1.2 x shortest path, at <= l(P_hat), in a time small next to the "
-                "travel time): %s (median ratio %.3f)\n",
-                cr.median >= 1.2 && worstLengthExcess <= 1e-9 && ct.median < 0.1 ? "met" : "NOT met", cr.median);
+    const Summary summary = printSummary(cases, opt);
 
     if (csv)
     {
@@ -723,20 +484,7 @@ int main(int argc, char **argv)
             pick = static_cast<std::size_t>(opt.figureCase);
         }
         else
-        {
-            // The informative case whose CEM information ratio is nearest the median: a typical one.
-            double bestGap = std::numeric_limits<double>::infinity();
-            for (const std::size_t i : informative)
-            {
-                const double gap = std::abs(
-                    cases[i].m[Cem].eval.information / cases[i].m[Shortcut].eval.information - cr.median);
-                if (gap < bestGap)
-                {
-                    bestGap = gap;
-                    pick = i;
-                }
-            }
-        }
+            pick = typicalCase(cases, summary);
         const Case &c = cases[pick];
         if (!writeFigureCase(opt.figureDir, c, pick, snapshotGrids[c.snapshot], truths[snapshotMap[c.snapshot]],
                              opt))

@@ -6,7 +6,11 @@
 //  - BM_RoadMapQuery/N: A* with lazy edge validation (grid segment checker) between random vertex pairs of a road
 //    map of about N vertices, grown by Alg. 1 from scans at random free poses of the fully scanned map (the minimum
 //    vertex distance is chosen per size so that the map can hold N vertices);
-//  - BM_RoadMapGrow: one Alg. 1 growth step (720 candidates) on a map that already holds a few hundred vertices.
+//  - BM_RoadMapGrow: one Alg. 1 growth step (720 candidates) on a map that already holds a few hundred vertices;
+//  - BM_SRMDecisionCopying/N and BM_SRMDecisionBorrowed/N: one exploration decision with the SRM planner on a road map
+//    G of about N vertices (start and goal at vertices of G, lazy validation, the query vertices kept in G): copying
+//    (setRoadMap(G); solve(); G = getRoadMap(), O(|G|) per decision) against borrowing (useRoadMap(G) once; clear();
+//    solve(); commitToRoadMap(true), O(changes) per decision). Same queries, same resulting G.
 //
 //   build/bin/bench_roadmap --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
@@ -16,6 +20,8 @@
 #include <memory>
 #include <vector>
 
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -25,6 +31,8 @@
 #include "srm/evaluation/EmbeddedMaps.h"
 #include "srm/evaluation/Laser.h"
 #include "srm/evaluation/World.h"
+#include "srm/planners/GridSetup.h"
+#include "srm/planners/SRM.h"
 
 namespace
 {
@@ -141,9 +149,75 @@ namespace
         }
         state.counters["added_per_scan"] = static_cast<double>(added) / static_cast<double>(steps);
     }
+
+    /** One SRM decision per iteration on a road map of about state.range(0) vertices (see the file comment). */
+    void srmDecisions(benchmark::State &state, bool borrow)
+    {
+        static std::map<long, srm::RoadMap> cache;
+        const long n = state.range(0);
+        auto it = cache.find(n);
+        if (it == cache.end())
+            it = cache.emplace(n, buildRoadMap(static_cast<std::size_t>(n), n <= 1000 ? 0.45 : 0.2)).first;
+        srm::RoadMap roadMap = it->second;  // G, Unchecked edges
+        const auto &sc = scene();
+        const auto ss = srm::planners::makeGridSetup(*sc.grid, *sc.field, robotRadius);
+        const auto si = ss->getSpaceInformation();
+        auto planner = std::make_shared<srm::planners::SRM>(si);
+        planner->setQueryConnections(5);
+        planner->setReconnectRadius(2.0);  // as the exploration
+        if (borrow)
+            planner->useRoadMap(roadMap);
+        ompl::RNG rng(29);
+        std::size_t exact = 0, decisions = 0;
+        const std::size_t vertices = roadMap.vertexCount();
+        for (auto _ : state)
+        {
+            if (decisions % 50 == 49)
+            {
+                // G keeps the query vertices (2 per decision): back to the original size now and then, untimed.
+                state.PauseTiming();
+                roadMap = it->second;
+                if (borrow)
+                    planner->clear();  // the replaced G is mirrored again
+                state.ResumeTiming();
+            }
+            const int last = static_cast<int>(vertices) - 1;
+            const srm::Position start = roadMap.vertex(static_cast<std::size_t>(rng.uniformInt(0, last))).position;
+            const srm::Position goal = roadMap.vertex(static_cast<std::size_t>(rng.uniformInt(0, last))).position;
+            auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+            pdef->setStartAndGoalStates(srm::planners::toState(si->getStateSpace(), start),
+                                        srm::planners::toState(si->getStateSpace(), goal));
+            if (borrow)
+                planner->clear();
+            else
+                planner->setRoadMap(roadMap);
+            planner->setProblemDefinition(pdef);
+            const auto status = planner->solve(ompl::base::plannerNonTerminatingCondition());
+            if (borrow)
+                planner->commitToRoadMap(true);
+            else
+                roadMap = planner->getRoadMap();
+            exact += status == ompl::base::PlannerStatus::EXACT_SOLUTION ? 1 : 0;
+            ++decisions;
+        }
+        state.counters["vertices"] = static_cast<double>(vertices);
+        state.counters["exact_fraction"] = static_cast<double>(exact) / static_cast<double>(decisions);
+    }
+
+    void BM_SRMDecisionCopying(benchmark::State &state)
+    {
+        srmDecisions(state, false);
+    }
+
+    void BM_SRMDecisionBorrowed(benchmark::State &state)
+    {
+        srmDecisions(state, true);
+    }
 }  // namespace
 
 BENCHMARK(BM_RoadMapQuery)->Arg(300)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RoadMapGrow)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SRMDecisionCopying)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SRMDecisionBorrowed)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

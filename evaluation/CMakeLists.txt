@@ -12,9 +12,23 @@ add_library(srm_evaluation
     World.cpp
     Laser.cpp
     MapSpec.cpp
+    MapSpecParsing.cpp
+    MapSpecValidation.cpp
+    MapSpecRendering.cpp
     EmbeddedMaps.cpp
     Render.cpp
+    ExplorationOptions.cpp
+    ExplorationStart.cpp
+    ExplorationMaps.cpp
+    PlanningContext.cpp
+    PlannerBackend.cpp
+    RoadMapBackend.cpp
+    GoalBook.cpp
+    Candidates.cpp
+    PathFollower.cpp
     Exploration.cpp
+    ExplorationWriters.cpp
+    ExplorationRender.cpp
     ScriptedTour.cpp
     Snapshot.cpp
     Oracle.cpp
@@ -26,5 +40,7 @@ set_target_properties(srm_evaluation PROPERTIES EXPORT_NAME evaluation OUTPUT_NA
 target_include_directories(srm_evaluation PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(srm_evaluation PUBLIC srm_core srm_planners srm_optimization srm::ompl PRIVATE yaml-cpp)
+# nlohmann-json is header-only and used inside ExplorationWriters.cpp only: a build-time dependency, not exported.
+target_link_libraries(srm_evaluation PUBLIC srm_core srm_planners srm_optimization srm::ompl
+    PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 srm_set_warnings(srm_evaluation)

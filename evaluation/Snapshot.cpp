@@ -4,6 +4,7 @@
 
 #include "srm/evaluation/Snapshot.h"
 
+#include "srm/detail/Yaml.h"
 #include "srm/detail/YamlText.h"
 
 #include <fcntl.h>
@@ -21,7 +22,6 @@
 #include <utility>
 
 #include <ompl/util/RandomNumbers.h>
-#include <yaml-cpp/yaml.h>
 
 #include "srm/Exceptions.h"
 #include "srm/Image.h"
@@ -70,96 +70,24 @@ namespace srm::evaluation
 
         // ------------------------------------------------------------------------------------------ YAML reading
 
-        std::string where(const YAML::Node &node)
-        {
-            const YAML::Mark mark = node.Mark();
-            return mark.is_null() ? std::string() : " (line " + std::to_string(mark.line + 1) + ")";
-        }
+        using srm::detail::YamlReader;
 
-        std::string describe(const YAML::Node &node)
-        {
-            switch (node.Type())
-            {
-                case YAML::NodeType::Scalar:
-                    return "'" + node.Scalar() + "'";
-                case YAML::NodeType::Sequence:
-                    return "a list";
-                case YAML::NodeType::Map:
-                    return "a mapping";
-                default:
-                    return "no value";
-            }
-        }
-
-        YAML::Node require(const std::string &file, const YAML::Node &parent, const std::string &key,
-                           const std::string &field)
-        {
-            const YAML::Node node = parent[key];
-            if (!node.IsDefined() || node.IsNull())
-                fail(file, field, "missing (required field)");
-            return node;
-        }
-
-        double readFinite(const std::string &file, const std::string &field, const YAML::Node &node)
-        {
-            if (!node.IsScalar())
-                fail(file, field, "expected a number, got " + describe(node) + where(node));
-            double v = 0.0;
-            try
-            {
-                v = node.as<double>();
-            }
-            catch (const YAML::Exception &)
-            {
-                fail(file, field, "expected a number, got '" + node.Scalar() + "'" + where(node));
-            }
-            if (!std::isfinite(v))
-                fail(file, field, "'" + node.Scalar() + "' is not a finite number" + where(node));
-            return v;
-        }
-
-        long long readInteger(const std::string &file, const std::string &field, const YAML::Node &node)
-        {
-            if (!node.IsScalar())
-                fail(file, field, "expected an integer, got " + describe(node) + where(node));
-            const std::string &text = node.Scalar();
-            std::size_t used = 0;
-            long long v = 0;
-            try
-            {
-                v = std::stoll(text, &used, 10);
-            }
-            catch (const std::exception &)
-            {
-                used = 0;
-            }
-            if (used == 0 || used != text.size())
-                fail(file, field, "expected an integer, got '" + text + "'" + where(node));
-            return v;
-        }
-
-        std::string readString(const std::string &file, const std::string &field, const YAML::Node &node)
-        {
-            if (!node.IsScalar())
-                fail(file, field, "expected a text, got " + describe(node) + where(node));
-            return node.Scalar();
-        }
-
-        Pose2D readPose(const std::string &file, const std::string &field, const YAML::Node &node)
+        Pose2D readPose(const YamlReader &yaml, const YAML::Node &node, const std::string &field)
         {
             if (!node.IsSequence() || node.size() != 3)
-                fail(file, field, "expected [x, y, yaw], got " + describe(node) + where(node));
-            return Pose2D{readFinite(file, field + "[0]", node[0]), readFinite(file, field + "[1]", node[1]),
-                          readFinite(file, field + "[2]", node[2])};
+                yaml.fail(field, "expected [x, y, yaw], got " + YamlReader::describe(node) + YamlReader::where(node));
+            return Pose2D{yaml.finiteNumber(node[0], field + "[0]"), yaml.finiteNumber(node[1], field + "[1]"),
+                          yaml.finiteNumber(node[2], field + "[2]")};
         }
 
         /** A file name inside the snapshot folder: plain, without folders. */
-        std::string readFileName(const std::string &file, const std::string &field, const YAML::Node &node)
+        std::string readFileName(const YamlReader &yaml, const YAML::Node &node, const std::string &field)
         {
-            const std::string name = readString(file, field, node);
+            const std::string name = yaml.string(node, field, "a file name");
             if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
                 name.find('\\') != std::string::npos)
-                fail(file, field, "'" + name + "' is not a plain file name inside the snapshot folder" + where(node));
+                yaml.fail(field, "'" + name + "' is not a plain file name inside the snapshot folder" +
+                                     YamlReader::where(node));
             return name;
         }
 
@@ -330,63 +258,43 @@ namespace srm::evaluation
         std::error_code ec;
         if (!fs::is_directory(dir, ec))
             fail(dir, "", fs::exists(dir, ec) ? "is not a folder" : "snapshot folder does not exist");
-        const std::string file = (fs::path(dir) / magic::metaFile).string();
-        if (!fs::exists(file, ec))
-            fail(file, "", "file does not exist");
-        YAML::Node root;
-        try
-        {
-            root = YAML::LoadFile(file);
-        }
-        catch (const YAML::ParserException &e)
-        {
-            fail(file, "",
-                 "malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
-                     std::to_string(e.mark.column + 1) + ": " + e.msg);
-        }
-        catch (const YAML::Exception &e)
-        {
-            fail(file, "", std::string("cannot read: ") + e.what());
-        }
-        if (!root.IsMap())
-            fail(file, "", "expected a YAML mapping of fields, got " + describe(root) + where(root));
+        const YamlReader yaml((fs::path(dir) / magic::metaFile).string());
+        const YAML::Node root = yaml.load();
+        yaml.requireMapping(root, "", "a YAML mapping of fields");
 
-        const std::string format = readString(file, "format", require(file, root, "format", "format"));
+        const std::string format = yaml.string(yaml.required(root, "format", "format"), "format");
         if (format != magic::formatName)
-            fail(file, "format", "expected '" + std::string(magic::formatName) + "', got '" + format + "'");
-        const long long version = readInteger(file, "version", require(file, root, "version", "version"));
+            yaml.fail("format", "expected '" + std::string(magic::formatName) + "', got '" + format + "'");
+        const long long version = yaml.integer(yaml.required(root, "version", "version"), "version");
         if (version != magic::formatVersion)
-            fail(file, "version",
-                 "unsupported version " + std::to_string(version) + " (this build reads version " +
-                     std::to_string(magic::formatVersion) + ")");
+            yaml.fail("version", "unsupported version " + std::to_string(version) + " (this build reads version " +
+                                     std::to_string(magic::formatVersion) + ")");
 
         const YAML::Node nameNode = root["map_name"];
         const std::string mapName =
-            nameNode.IsDefined() && !nameNode.IsNull() ? readString(file, "map_name", nameNode) : std::string();
+            YamlReader::given(nameNode) ? yaml.string(nameNode, "map_name", "a map name") : std::string();
         const double fraction =
-            readFinite(file, "tour_fraction", require(file, root, "tour_fraction", "tour_fraction"));
+            yaml.finiteNumber(yaml.required(root, "tour_fraction", "tour_fraction"), "tour_fraction");
         if (!(fraction >= 0.0 && fraction <= 1.0))
-            fail(file, "tour_fraction", "must be in [0, 1], got " + formatDouble(fraction));
-        const long long steps = readInteger(file, "steps_done", require(file, root, "steps_done", "steps_done"));
+            yaml.fail("tour_fraction", "must be in [0, 1], got " + formatDouble(fraction));
+        const long long steps = yaml.integer(yaml.required(root, "steps_done", "steps_done"), "steps_done");
         if (steps < 0)
-            fail(file, "steps_done", "must be >= 0, got " + std::to_string(steps));
-        const Pose2D pose = readPose(file, "pose", require(file, root, "pose", "pose"));
+            yaml.fail("steps_done", "must be >= 0, got " + std::to_string(steps));
+        const Pose2D pose = readPose(yaml, yaml.required(root, "pose", "pose"), "pose");
 
-        const YAML::Node files = require(file, root, "files", "files");
-        if (!files.IsMap())
-            fail(file, "files", "expected a mapping {grid, road_map}, got " + describe(files) + where(files));
-        const std::string gridName = readFileName(file, "files.grid", require(file, files, "grid", "files.grid"));
+        const YAML::Node files = yaml.required(root, "files", "files");
+        yaml.requireMapping(files, "files", "a mapping {grid, road_map}");
+        const std::string gridName = readFileName(yaml, yaml.required(files, "grid", "files.grid"), "files.grid");
         const std::string roadName =
-            readFileName(file, "files.road_map", require(file, files, "road_map", "files.road_map"));
+            readFileName(yaml, yaml.required(files, "road_map", "files.road_map"), "files.road_map");
 
-        const YAML::Node sm = require(file, root, "sensor_model", "sensor_model");
-        if (!sm.IsMap())
-            fail(file, "sensor_model", "expected a mapping, got " + describe(sm) + where(sm));
+        const YAML::Node sm = yaml.required(root, "sensor_model", "sensor_model");
+        yaml.requireMapping(sm, "sensor_model");
         SensorModel model;
         const auto readModel = [&](const char *key, double &value)
         {
             const std::string field = std::string("sensor_model.") + key;
-            value = readFinite(file, field, require(file, sm, key, field));
+            value = yaml.finiteNumber(yaml.required(sm, key, field), field);
         };
         readModel("prob_hit", model.probHit);
         readModel("prob_miss", model.probMiss);
@@ -400,18 +308,17 @@ namespace srm::evaluation
         }
         catch (const InvalidArgument &e)
         {
-            fail(file, "sensor_model", e.what());
+            yaml.fail("sensor_model", e.what());
         }
 
         std::vector<Pose2D> trajectory;
         const YAML::Node traj = root["trajectory"];
-        if (traj.IsDefined() && !traj.IsNull())
+        if (YamlReader::given(traj))
         {
-            if (!traj.IsSequence())
-                fail(file, "trajectory", "expected a list of [x, y, yaw], got " + describe(traj) + where(traj));
+            yaml.requireSequence(traj, "trajectory", "a list of [x, y, yaw]");
             trajectory.reserve(traj.size());
             for (std::size_t i = 0; i < traj.size(); ++i)
-                trajectory.push_back(readPose(file, "trajectory[" + std::to_string(i) + "]", traj[i]));
+                trajectory.push_back(readPose(yaml, traj[i], "trajectory[" + std::to_string(i) + "]"));
         }
 
         const MapFile map = loadMap((fs::path(dir) / gridName).string());

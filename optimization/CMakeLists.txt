@@ -1,6 +1,8 @@
 # srm_optimization: the path reward C(P), SRM's OMPL cost objective, the CEM path optimizer and the NLopt baseline.
 add_library(srm_optimization
     PathReward.cpp
+    PathRewardCache.cpp
+    PathConstraints.cpp
     InformationObjective.cpp
     PathOptimizer.cpp
     CEMPathOptimizer.cpp

@@ -5,6 +5,9 @@ add_library(srm_planners
     FootprintValidityChecker.cpp
     GridSetup.cpp
     SRM.cpp
+    SRMSearch.cpp
+    SRMGrowth.cpp
+    SRMQuery.cpp
     ExplorationStrategy.cpp
 )
 add_library(srm::planners ALIAS srm_planners)

@@ -217,9 +217,10 @@ namespace srm
             const GridGeometry &g = grid.geometry();
             const auto &space = *si.getStateSpace();
             ompl::base::ScopedState<> a(si.getStateSpace()), b(si.getStateSpace());
+            const RoadMap &readOnly = roadMap;  // reads through the const edge(): no journal comparison later
             for (const auto &[u, v] : roadMap.edges())
             {
-                RoadMapEdge *e = roadMap.edge(u, v);
+                const RoadMapEdge *e = readOnly.edge(u, v);
                 if (e->validity != EdgeValidity::Unchecked)
                     continue;
                 const Position pu = roadMap.vertex(u).position, pv = roadMap.vertex(v).position;
@@ -240,7 +241,7 @@ namespace srm
                                 });
                 if (known)
                 {
-                    e->validity = EdgeValidity::Valid;
+                    roadMap.setEdgeValidity(u, v, EdgeValidity::Valid);
                     ++out.valid;
                 }
                 else

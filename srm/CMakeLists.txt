@@ -5,9 +5,19 @@ add_library(srm_core
     DistanceField.cpp
     Image.cpp
     MapIO.cpp
+    Yaml.cpp
     LabelMap.cpp
     RoadMap.cpp
+    RoadMapGrowth.cpp
+    RoadMapSearch.cpp
+    RoadMapIO.cpp
     FrontierDetector.cpp
+    FrontierClusters.cpp
+    SrmFrontierDetector.cpp
+    SrmFrontierViews.cpp
+    SrmFrontierTracking.cpp
+    NaiveFrontierDetector.cpp
+    WavefrontFrontierDetector.cpp
     SemanticMap.cpp
 )
 add_library(srm::core ALIAS srm_core)
@@ -20,4 +30,6 @@ target_compile_definitions(srm_core PRIVATE BOOST_ALLOW_DEPRECATED_HEADERS)
 srm_set_warnings(srm_core)
 # Boost.Geometry 1.74's R-tree k-nearest query trips GCC 12's -Wmaybe-uninitialized inside <bits/stl_heap.h> at -O2
 # (a false positive in Boost's varray); keep it from failing -Werror builds.
-set_source_files_properties(RoadMap.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# The R*-tree's insertion (forced reinsertion) trips it the same way; all RoadMap*.cpp share the tree (RoadMapGraph.h).
+set_source_files_properties(RoadMap.cpp RoadMapGrowth.cpp RoadMapSearch.cpp RoadMapIO.cpp PROPERTIES
+    COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -3,19 +3,16 @@
  *********************************************************************/
 
 #include "srm/MapIO.h"
+#include "srm/detail/Yaml.h"
 #include "srm/detail/YamlText.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <locale>
 #include <map>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
 
 #include "srm/Exceptions.h"
 #include "srm/Image.h"
@@ -44,32 +41,7 @@ namespace srm
             throw FileError(file, field, what);
         }
 
-        // ---------------------------------------------------------------- YAML reading helpers
-
-        /** " (line N)" for a node read from a file, empty when yaml-cpp knows no position. */
-        std::string where(const YAML::Node &node)
-        {
-            const YAML::Mark mark = node.Mark();
-            if (mark.is_null())
-                return "";
-            return " (line " + std::to_string(mark.line + 1) + ")";
-        }
-
-        /** The value of a node as a user would recognise it in the file. */
-        std::string describe(const YAML::Node &node)
-        {
-            switch (node.Type())
-            {
-                case YAML::NodeType::Scalar:
-                    return "'" + node.Scalar() + "'";
-                case YAML::NodeType::Sequence:
-                    return "a list";
-                case YAML::NodeType::Map:
-                    return "a mapping";
-                default:
-                    return "no value";
-            }
-        }
+        using detail::YamlReader;
 
         /** Shortest decimal text that reads back as exactly \a v. */
         std::string formatDouble(double v)
@@ -92,93 +64,12 @@ namespace srm
             return out.str();
         }
 
-
-        YAML::Node loadYamlMapping(const std::string &file)
+        /** A map or label YAML: a mapping of fields. */
+        YAML::Node loadYamlMapping(const YamlReader &yaml)
         {
-            std::error_code ec;
-            const auto status = fs::status(file, ec);
-            if (!fs::exists(status))
-                fail(file, "", "file does not exist");
-            if (fs::is_directory(status))
-                fail(file, "", "is a directory, not a YAML file");
-            YAML::Node root;
-            try
-            {
-                root = YAML::LoadFile(file);
-            }
-            catch (const YAML::ParserException &e)
-            {
-                fail(file, "",
-                     "malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
-                         std::to_string(e.mark.column + 1) + ": " + e.msg);
-            }
-            catch (const YAML::BadFile &)
-            {
-                fail(file, "", "cannot open for reading");
-            }
-            catch (const YAML::Exception &e)
-            {
-                fail(file, "", std::string("malformed YAML: ") + e.what());
-            }
-            if (!root.IsMap())
-                fail(file, "", "expected a YAML mapping of fields, got " + describe(root) + where(root));
+            const YAML::Node root = yaml.load();
+            yaml.requireMapping(root, "", "a YAML mapping of fields");
             return root;
-        }
-
-        YAML::Node requireField(const std::string &file, const YAML::Node &parent, const std::string &key,
-                                const std::string &field)
-        {
-            const YAML::Node node = parent[key];
-            if (!node.IsDefined())
-                fail(file, field, "missing (required field)");
-            return node;
-        }
-
-        double readNumber(const std::string &file, const std::string &field, const YAML::Node &node)
-        {
-            if (!node.IsScalar())
-                fail(file, field, "expected a number, got " + describe(node) + where(node));
-            try
-            {
-                return node.as<double>();
-            }
-            catch (const YAML::Exception &)
-            {
-                fail(file, field, "expected a number, got '" + node.Scalar() + "'" + where(node));
-            }
-        }
-
-        double readFiniteNumber(const std::string &file, const std::string &field, const std::string &label,
-                                const YAML::Node &node)
-        {
-            const double v = readNumber(file, field, node);
-            if (!std::isfinite(v))
-                fail(file, field, label + " '" + node.Scalar() + "' is not a finite number" + where(node));
-            return v;
-        }
-
-        long long readInteger(const std::string &file, const std::string &field, const YAML::Node &node)
-        {
-            if (!node.IsScalar())
-                fail(file, field, "expected an integer, got " + describe(node) + where(node));
-            const std::string &text = node.Scalar();
-            long long value = 0;
-            const char *begin = text.data();
-            const char *end = text.data() + text.size();
-            if (begin != end && *begin == '+')
-                ++begin;
-            const auto result = std::from_chars(begin, end, value);
-            if (begin == end || result.ec != std::errc() || result.ptr != end)
-                fail(file, field, "expected an integer, got '" + text + "'" + where(node));
-            return value;
-        }
-
-        std::string readString(const std::string &file, const std::string &field, const YAML::Node &node,
-                               const std::string &what)
-        {
-            if (!node.IsScalar())
-                fail(file, field, "expected " + what + ", got " + describe(node) + where(node));
-            return node.Scalar();
         }
 
         /** Fields shared by map and label YAMLs. */
@@ -192,65 +83,63 @@ namespace srm
             double originYaw{0.0};
         };
 
-        Placement readPlacement(const std::string &file, const YAML::Node &root)
+        Placement readPlacement(const YamlReader &yaml, const YAML::Node &root)
         {
             Placement p;
-            const YAML::Node image = requireField(file, root, "image", "image");
-            p.image = readString(file, "image", image, "an image file name");
+            const YAML::Node image = yaml.required(root, "image", "image");
+            p.image = yaml.string(image, "image", "an image file name");
             if (p.image.empty())
-                fail(file, "image", "empty file name" + where(image));
+                yaml.fail("image", "empty file name" + YamlReader::where(image));
 
-            const YAML::Node resolution = requireField(file, root, "resolution", "resolution");
-            p.resolution = readNumber(file, "resolution", resolution);
+            const YAML::Node resolution = yaml.required(root, "resolution", "resolution");
+            p.resolution = yaml.number(resolution, "resolution");
             if (!(p.resolution > 0.0) || !std::isfinite(p.resolution))
-                fail(file, "resolution",
-                     "'" + resolution.Scalar() + "' is not a positive, finite cell size [m/cell]" + where(resolution));
+                yaml.fail("resolution", "'" + resolution.Scalar() + "' is not a positive, finite cell size [m/cell]" +
+                                            YamlReader::where(resolution));
 
-            const YAML::Node origin = requireField(file, root, "origin", "origin");
-            if (!origin.IsSequence())
-                fail(file, "origin", "expected [x, y, yaw], got " + describe(origin) + where(origin));
+            const YAML::Node origin = yaml.required(root, "origin", "origin");
+            yaml.requireSequence(origin, "origin", "[x, y, yaw]");
             if (origin.size() != 3)
-                fail(
-                    file, "origin",
-                    "expected [x, y, yaw] (3 numbers), got a list of " + std::to_string(origin.size()) + where(origin));
-            p.originX = readFiniteNumber(file, "origin", "x", origin[0]);
-            p.originY = readFiniteNumber(file, "origin", "y", origin[1]);
-            p.originYaw = readFiniteNumber(file, "origin", "yaw", origin[2]);
+                yaml.fail("origin", "expected [x, y, yaw] (3 numbers), got a list of " + std::to_string(origin.size()) +
+                                        YamlReader::where(origin));
+            p.originX = yaml.finiteNumber(origin[0], "origin", "x");
+            p.originY = yaml.finiteNumber(origin[1], "origin", "y");
+            p.originYaw = yaml.finiteNumber(origin[2], "origin", "yaw");
             if (std::abs(p.originYaw) > 1e-12)
-                fail(file, "origin",
-                     "yaw '" + origin[2].Scalar() +
-                         "' is not supported: only maps with origin yaw 0 can be loaded (rotate the image instead)" +
-                         where(origin));
+                yaml.fail(
+                    "origin",
+                    "yaw '" + origin[2].Scalar() +
+                        "' is not supported: only maps with origin yaw 0 can be loaded (rotate the image instead)" +
+                        YamlReader::where(origin));
 
             return p;
         }
 
         /** Resolves the image against the YAML's folder and checks that it exists. */
-        void resolveImage(const std::string &file, const YAML::Node &root, Placement &p)
+        void resolveImage(const YamlReader &yaml, const YAML::Node &root, Placement &p)
         {
             p.imagePath = fs::path(p.image);
             if (p.imagePath.is_relative())
-                p.imagePath = fs::path(file).parent_path() / p.imagePath;
+                p.imagePath = fs::path(yaml.file()).parent_path() / p.imagePath;
             std::error_code ec;
             const auto status = fs::status(p.imagePath, ec);
             if (!fs::exists(status))
-                fail(file, "image",
-                     "'" + p.image + "' does not exist (looked for '" + p.imagePath.string() + "')" +
-                         where(root["image"]));
+                yaml.fail("image", "'" + p.image + "' does not exist (looked for '" + p.imagePath.string() + "')" +
+                                       YamlReader::where(root["image"]));
             if (fs::is_directory(status))
-                fail(file, "image", "'" + p.image + "' is a directory, not an image" + where(root["image"]));
+                yaml.fail("image", "'" + p.image + "' is a directory, not an image" + YamlReader::where(root["image"]));
         }
 
-        double readThreshold(const std::string &file, const YAML::Node &root, const std::string &key)
+        double readThreshold(const YamlReader &yaml, const YAML::Node &root, const std::string &key)
         {
-            const YAML::Node node = requireField(file, root, key, key);
-            const double v = readNumber(file, key, node);
+            const YAML::Node node = yaml.required(root, key, key);
+            const double v = yaml.number(node, key);
             if (!(v >= 0.0 && v <= 1.0))
-                fail(file, key, "'" + node.Scalar() + "' is not in [0, 1]" + where(node));
+                yaml.fail(key, "'" + node.Scalar() + "' is not in [0, 1]" + YamlReader::where(node));
             return v;
         }
 
-        bool readNegate(const std::string &file, const YAML::Node &root)
+        bool readNegate(const YamlReader &yaml, const YAML::Node &root)
         {
             const YAML::Node node = root["negate"];
             if (!node.IsDefined())
@@ -266,22 +155,23 @@ namespace srm
                 if (YAML::convert<bool>::decode(node, b))
                     return b;
             }
-            fail(file, "negate", "expected 0, 1, true or false, got " + describe(node) + where(node));
+            yaml.fail("negate",
+                      "expected 0, 1, true or false, got " + YamlReader::describe(node) + YamlReader::where(node));
         }
 
-        MapMode readMode(const std::string &file, const YAML::Node &root)
+        MapMode readMode(const YamlReader &yaml, const YAML::Node &root)
         {
             const YAML::Node node = root["mode"];
             if (!node.IsDefined())
                 return MapMode::Trinary;
-            const std::string s = readString(file, "mode", node, "trinary, scale or raw");
+            const std::string s = yaml.string(node, "mode", "trinary, scale or raw");
             if (s == "trinary")
                 return MapMode::Trinary;
             if (s == "scale")
                 return MapMode::Scale;
             if (s == "raw")
                 return MapMode::Raw;
-            fail(file, "mode", "unknown value '" + s + "' (expected trinary, scale or raw)" + where(node));
+            yaml.fail("mode", "unknown value '" + s + "' (expected trinary, scale or raw)" + YamlReader::where(node));
         }
 
         CellState stateOf(int v, const MapMetadata &meta)
@@ -355,8 +245,9 @@ namespace srm
 
         std::string placementYaml(const fs::path &image, const GridGeometry &g)
         {
-            return "image: " + detail::quoteYaml(image.filename().string()) + "\nresolution: " + formatDouble(g.resolution) +
-                   "\norigin: [" + formatDouble(g.origin.x()) + ", " + formatDouble(g.origin.y()) + ", 0.0]\n";
+            return "image: " + detail::quoteYaml(image.filename().string()) +
+                   "\nresolution: " + formatDouble(g.resolution) + "\norigin: [" + formatDouble(g.origin.x()) + ", " +
+                   formatDouble(g.origin.y()) + ", 0.0]\n";
         }
     }  // namespace
 
@@ -390,20 +281,21 @@ namespace srm
 
     MapFile loadMap(const std::string &yamlPath)
     {
-        const YAML::Node root = loadYamlMapping(yamlPath);
+        const YamlReader yaml(yamlPath);
+        const YAML::Node root = loadYamlMapping(yaml);
         MapFile map;
         MapMetadata &meta = map.meta;
         // Every field is checked before the image is looked at, so a wrong field is reported as such.
-        Placement placement = readPlacement(yamlPath, root);
-        meta.occupiedThresh = readThreshold(yamlPath, root, "occupied_thresh");
-        meta.freeThresh = readThreshold(yamlPath, root, "free_thresh");
+        Placement placement = readPlacement(yaml, root);
+        meta.occupiedThresh = readThreshold(yaml, root, "occupied_thresh");
+        meta.freeThresh = readThreshold(yaml, root, "free_thresh");
         if (!(meta.freeThresh < meta.occupiedThresh))
-            fail(yamlPath, "free_thresh",
-                 "'" + root["free_thresh"].Scalar() + "' must be smaller than occupied_thresh '" +
-                     root["occupied_thresh"].Scalar() + "'" + where(root["free_thresh"]));
-        meta.negate = readNegate(yamlPath, root);
-        meta.mode = readMode(yamlPath, root);
-        resolveImage(yamlPath, root, placement);
+            yaml.fail("free_thresh", "'" + root["free_thresh"].Scalar() + "' must be smaller than occupied_thresh '" +
+                                         root["occupied_thresh"].Scalar() + "'" +
+                                         YamlReader::where(root["free_thresh"]));
+        meta.negate = readNegate(yaml, root);
+        meta.mode = readMode(yaml, root);
+        resolveImage(yaml, root, placement);
         meta.image = placement.image;
         meta.resolution = placement.resolution;
         meta.originX = placement.originX;
@@ -462,11 +354,11 @@ namespace srm
 
     LabelMap loadLabelMap(const std::string &yamlPath)
     {
-        const YAML::Node root = loadYamlMapping(yamlPath);
-        Placement placement = readPlacement(yamlPath, root);
-        const YAML::Node regions = requireField(yamlPath, root, "regions", "regions");
-        if (!regions.IsSequence())
-            fail(yamlPath, "regions", "expected a list of {id, name, type}, got " + describe(regions) + where(regions));
+        const YamlReader yaml(yamlPath);
+        const YAML::Node root = loadYamlMapping(yaml);
+        Placement placement = readPlacement(yaml, root);
+        const YAML::Node regions = yaml.required(root, "regions", "regions");
+        yaml.requireSequence(regions, "regions", "a list of {id, name, type}");
 
         LabelMap labels;
         std::map<long long, std::size_t> seen;
@@ -474,37 +366,33 @@ namespace srm
         {
             const YAML::Node entry = regions[i];
             const std::string prefix = "regions[" + std::to_string(i) + "]";
-            if (!entry.IsMap())
-                fail(yamlPath, prefix, "expected a mapping {id, name, type}, got " + describe(entry) + where(entry));
-            const long long id =
-                readInteger(yamlPath, prefix + ".id", requireField(yamlPath, entry, "id", prefix + ".id"));
+            yaml.requireMapping(entry, prefix, "a mapping {id, name, type}");
+            const long long id = yaml.integer(yaml.required(entry, "id", prefix + ".id"), prefix + ".id");
             if (id < 1 || id > magic::maxRegionId)
-                fail(yamlPath, prefix + ".id",
-                     std::to_string(id) + " is not in [1, " + std::to_string(magic::maxRegionId) +
-                         "] (0 means no region)" + where(entry));
+                yaml.fail(prefix + ".id", std::to_string(id) + " is not in [1, " + std::to_string(magic::maxRegionId) +
+                                              "] (0 means no region)" + YamlReader::where(entry));
             const auto previous = seen.find(id);
             if (previous != seen.end())
-                fail(yamlPath, prefix + ".id",
-                     "duplicate id " + std::to_string(id) + " (also regions[" + std::to_string(previous->second) +
-                         "])" + where(entry));
+                yaml.fail(prefix + ".id", "duplicate id " + std::to_string(id) + " (also regions[" +
+                                              std::to_string(previous->second) + "])" + YamlReader::where(entry));
             seen.emplace(id, i);
 
             RegionInfo region;
             region.id = static_cast<int>(id);
             const YAML::Node name = entry["name"];
-            if (name.IsDefined() && !name.IsNull())
-                region.name = readString(yamlPath, prefix + ".name", name, "a name");
-            const YAML::Node typeNode = requireField(yamlPath, entry, "type", prefix + ".type");
-            const std::string typeText = readString(yamlPath, prefix + ".type", typeNode, "room or connection");
+            if (YamlReader::given(name))
+                region.name = yaml.string(name, prefix + ".name", "a name");
+            const YAML::Node typeNode = yaml.required(entry, "type", prefix + ".type");
+            const std::string typeText = yaml.string(typeNode, prefix + ".type", "room or connection");
             const auto type = placeTypeFromString(typeText);
             if (!type)
-                fail(yamlPath, prefix + ".type",
-                     "unknown type '" + typeText + "' (expected room or connection)" + where(typeNode));
+                yaml.fail(prefix + ".type", "unknown type '" + typeText + "' (expected room or connection)" +
+                                                YamlReader::where(typeNode));
             region.type = *type;
             labels.regions.push_back(region);
         }
 
-        resolveImage(yamlPath, root, placement);
+        resolveImage(yaml, root, placement);
         int width = 0;
         int height = 0;
         const std::vector<std::uint16_t> ids = readPgm16(placement.imagePath.string(), width, height);
@@ -569,28 +457,5 @@ namespace srm
             yaml += "  - {id: " + std::to_string(r.id) + ", name: " + detail::quoteYaml(r.name) +
                     ", type: " + toString(r.type) + "}\n";
         writeFileAtomically(yamlPath, yaml);
-    }
-
-    std::string detail::quoteYaml(const std::string &s)
-    {
-        std::string out = "\"";
-        for (const char c : s)
-        {
-            const auto u = static_cast<unsigned char>(c);
-            if (c == '"' || c == '\\')
-            {
-                out += '\\';
-                out += c;
-            }
-            else if (u < 0x20 || u == 0x7f)
-            {
-                char buf[8];
-                std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(u));
-                out += buf;
-            }
-            else
-                out += c;
-        }
-        return out + "\"";
     }
 }  // namespace srm

@@ -441,7 +441,7 @@ namespace
                 ->capture_default_str();
         cmd->add_option("--planner", o.planner,
                         "Path planner: srm (SRM planner on the road map), grid (Dijkstra on the grid, shortcut), "
-                        "rrtstar, rrtconnect or prmstar (OMPL on the grid); default: the strategy's own (srm for srm, "
+                        "rrtstar, rrtconnect, rrt or prmstar (OMPL on the grid); default: the strategy's own (srm for srm, "
                         "grid for nearest and maxent, rrtstar for combined)");
         cmd->add_option("--labeller", o.labeller,
                         "Semantic labeller: ground-truth or geometric; default ground-truth when the map has labels");

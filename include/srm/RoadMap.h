@@ -144,6 +144,45 @@ namespace srm
         std::size_t edgeChecks{0};
     };
 
+    /** \brief One entry of a road map's change journal (RoadMap::changesSince()): what changed, and where. A consumer
+        that mirrors the road map reads the current state of the named vertex or edge (it may have changed again
+        since: a later entry names it too). */
+    struct RoadMapChange
+    {
+        enum class Kind : std::uint8_t
+        {
+            VertexAdded,  ///< vertex u (= v) was added (vertices are never removed: ids only grow)
+            EdgeAdded,    ///< edge u-v was added
+            EdgeRemoved,  ///< edge u-v was removed
+            EdgeChanged   ///< edge u-v got new attributes (validity, cost) from addEdge(), setEdgeValidity(),
+                          ///< findPath() or a write through edge()
+        };
+        Kind kind{Kind::VertexAdded};
+        std::size_t u{0};
+        std::size_t v{0};
+    };
+
+    /** \brief A point in a road map's change history (RoadMap::revision()). */
+    struct RoadMapRevision
+    {
+        /** \brief Identity of the history; a new one (unique in the process) whenever the road map is replaced as a
+            whole: construction, copy, assignment, clear(), load(), setEdgeCost(), invalidateChecks(). 0 is never
+            used (a default-constructed revision is behind every road map). */
+        std::uint64_t history{0};
+        /** \brief Changes recorded in this history so far. */
+        std::uint64_t changes{0};
+    };
+
+    inline bool operator==(const RoadMapRevision &a, const RoadMapRevision &b)
+    {
+        return a.history == b.history && a.changes == b.changes;
+    }
+
+    inline bool operator!=(const RoadMapRevision &a, const RoadMapRevision &b)
+    {
+        return !(a == b);
+    }
+
     /** \brief The semantic road map G = {V, E} of the paper (Sec. IV-B1, Alg. 1).
 
         An undirected Boost.Graph adjacency list with vertex and edge attributes, and a Boost.Geometry
@@ -152,7 +191,15 @@ namespace srm
         between two vertices and no self-loop.
 
         Copies are deep. A moved-from road map is empty and usable. Not thread-safe (findPath() uses scratch
-        memory of the map).
+        memory of the map, and even the const revision() and changesSince() update the change journal).
+
+        Change journal: every structural change (vertex added, edge added, removed or given new attributes) is
+        recorded, so that a consumer that mirrors the road map (srm::planners::SRM::useRoadMap()) can apply only the
+        changes since it last looked (revision(), changesSince()), in time proportional to them. Writes through the
+        pointer of the non-const edge() are found by comparing the edge with its state when the pointer was handed
+        out; they are journaled at the next revision() or changesSince() (or after more than edgeCount() further
+        calls of edge()): do not keep such a pointer across them, and prefer setEdgeValidity(). Vertex attributes
+        other than the position (label, room, gain, open) are not journaled.
 
         @par External documentation
         X. Wang, Z. Zhu, Y. Li, M. Q.-H. Meng, C. W. de Silva: SRM: An Efficient Framework for Autonomous
@@ -197,7 +244,8 @@ namespace srm
             removed or the map is cleared, assigned or loaded. \throw InvalidArgument when u or v is not a
             vertex. */
         const RoadMapEdge *edge(std::size_t u, std::size_t v) const;
-        /** \brief Mutable attributes of the edge u-v (cost must stay finite and >= 0), or nullptr.
+        /** \brief Mutable attributes of the edge u-v (cost must stay finite and >= 0), or nullptr. Writes through the
+            pointer are journaled later (see the class documentation; setEdgeValidity() journals at once).
             \throw InvalidArgument when u or v is not a vertex. */
         RoadMapEdge *edge(std::size_t u, std::size_t v);
         /** \brief Vertices adjacent to \a v (through edges of any validity). \throw InvalidArgument when \a v is
@@ -330,6 +378,20 @@ namespace srm
 
         /** \brief Remove all vertices and edges. */
         void clear();
+
+        /** \brief Set the validity of the existing edge u-v (journaled; the components follow an edge that becomes
+            Invalid or stops being Invalid). \throw InvalidArgument when u or v is not a vertex or there is no edge
+            u-v. */
+        void setEdgeValidity(std::size_t u, std::size_t v, EdgeValidity validity);
+
+        /** \brief The current point of the change history. O(1) (plus the writes through edge() pointers, see
+            above). */
+        RoadMapRevision revision() const;
+        /** \brief The changes since \a since (a revision() of this road map), oldest first: O(changes). Nothing when
+            \a since is of another history (the map was replaced as a whole since), is ahead of revision(), or is
+            older than the retained part of the journal (at least the last max(2048, 2 (|V| + |E|)) changes are
+            kept): the consumer must then read the whole road map again. */
+        std::optional<std::vector<RoadMapChange>> changesSince(const RoadMapRevision &since) const;
 
     private:
         struct Impl;

@@ -11,4 +11,6 @@ PYBIND11_MODULE(_srm, m)
     srm::python::initEvaluation(m);
     srm::python::initSemantic(m);
     srm::python::initExplorationModule(m);
+    srm::python::initStrategies(m);
+    srm::python::initOracle(m);
 }

@@ -35,11 +35,16 @@ namespace srm
            a checked motion and its next nearest by lazy edges; each start also gets the straight motion to each
            goal when it is free.
 
-           The planner works in two ways:
-           - **given a road map** (setRoadMap()), e.g. one built during an exploration: it answers queries on it.
-             Every change a query makes (start and goal vertices, lazy deletions, edges found valid, growth) is
-             recorded, and clear() undoes exactly those changes, in time proportional to them: every run of
+           The planner works in three ways:
+           - **given a road map** (setRoadMap()), e.g. one built during an exploration: it answers queries on a copy
+             of it. Every change a query makes (start and goal vertices, lazy deletions, edges found valid, growth)
+             is recorded, and clear() undoes exactly those changes, in time proportional to them: every run of
              ompl::tools::Benchmark (which calls clear() before each) starts from the given road map.
+           - **borrowing a road map** (useRoadMap()), e.g. the exploration's road map G, which keeps growing between
+             queries: nothing is copied per query. The planner mirrors G once, then applies only G's changes (its
+             change journal, RoadMap::changesSince()) at each clear() or solve(), and commitToRoadMap() writes what a
+             query learnt into G; both cost O(changes), not O(|G|). A query on a borrowed G behaves exactly as on a
+             copy (setRoadMap(G), solve(), G = getRoadMap()).
            - **standalone** (no road map given): solve() grows a road map by Alg. 1 from *virtual scans* from both
              ends of the query: the start and goal states are roots of two trees; a virtual scan from a vertex casts
              rays through the problem's motion validator and draws each candidate uniformly on the free part of its
@@ -87,16 +92,48 @@ namespace srm
             ~SRM() override;
 
             /** \brief Answer queries on \a roadMap (copied); clear() returns to it. Calls clear(). An empty road map
-                means standalone mode. */
+                means standalone mode. Ends a borrowing (useRoadMap()). */
             void setRoadMap(const RoadMap &roadMap);
-            /** \brief Return to standalone mode (forget the given road map). Calls clear(). */
+            /** \brief Answer queries on \a roadMap without copying it: the planner keeps a reference, and the caller
+                keeps \a roadMap alive (and at the same address) until clearGivenRoadMap(), setRoadMap(), another
+                useRoadMap() or the planner's destruction; the planner never changes it except in commitToRoadMap().
+
+                The planner mirrors \a roadMap in its own graph (once, O(|V| + |E|), at the next setup(), clear() or
+                solve()) and from then on follows it by its change journal: clear() undoes the query's changes and
+                applies the road map's changes since the last synchronisation (vertices and edges added, edges removed
+                or with a new validity; writes through RoadMap::edge() pointers included, see RoadMap), O(changes). A
+                solve() on a road map that changed since (or after commitToRoadMap()) starts the query over, as after
+                clear(). The road map replaced as a whole (assigned, cleared, loaded, setEdgeCost(),
+                invalidateChecks()) is mirrored again in full. Edge costs come from the problem's objective and are
+                computed again after every synchronisation (as after setRoadMap()).
+
+                Calling it again with the same road map costs only its changes. Calls clear(). While the road map has
+                no vertex, queries grow a road map as in standalone mode. */
+            void useRoadMap(RoadMap &roadMap);
+            /** \brief Write what the queries since the last clear() learnt into the borrowed road map, O(changes),
+                in the order getRoadMap() applies them: the vertices they added (the start and goal vertices only
+                with \a queryVertices; the others, e.g. of growth, always) with the next ids, the road map's edges
+                found invalid (removed) or valid, and the new live edges between written vertices (reconnections,
+                connections of the query vertices, growth) with the road map's default costs. With \a queryVertices,
+                the road map is afterwards exactly what setRoadMap(G); solve(); G = getRoadMap(); would make of it
+                (same vertex ids, edges, validities, costs and neighbour order).
+
+                Not automatic: without it, the next clear() forgets the query's findings. Once committed, the
+                changes belong to the road map: a second call returns 0, getRoadMap() returns a copy of the road map,
+                and the planner's states (PlannerData) stay valid until the next clear() or solve(), which start
+                from the road map. \return the changes written.
+                \throw ompl::Exception when no road map is borrowed, or it was replaced as a whole since the query. */
+            std::size_t commitToRoadMap(bool queryVertices);
+            /** \brief Return to standalone mode (forget the given or borrowed road map). Calls clear(). */
             void clearGivenRoadMap();
-            /** \brief True when a road map was given. */
+            /** \brief True when a road map was given (setRoadMap()) or is borrowed (useRoadMap()). */
             bool hasGivenRoadMap() const;
-            /** \brief The current road map as a srm::RoadMap: the given one (with its vertex attributes) and the
-                changes of the queries since the last clear() (new vertices and edges, deletions, edges found valid).
-                Edge costs are lengths (or the given road map's edge cost function). Built on each call, O(|V| + |E|).
-             */
+            /** \brief True when a road map is borrowed (useRoadMap()). */
+            bool isRoadMapBorrowed() const;
+            /** \brief The current road map as a srm::RoadMap: the given (or borrowed) one with its vertex attributes,
+                and the changes of the queries since the last clear() (new vertices and edges, deletions, edges found
+                valid) unless they were committed. Edge costs are lengths (or the given road map's edge cost
+                function). Built on each call, O(|V| + |E|). */
             RoadMap getRoadMap() const;
 
             /** \brief Length of the rays of a virtual scan [m]; 0 (default) means a fifth of the space's maximum

@@ -1,0 +1,255 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+// The exploration loop's planner backends (PlannerBackend.h): the factory, and for each backend its distances, goals
+// and paths on a small known map, checked against independent computations.
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ExplorationTestMaps.h"
+#include "srm/Exceptions.h"
+#include "srm/GridSearch.h"
+#include "srm/evaluation/PlannerBackend.h"
+
+using namespace srm;
+using namespace srm::evaluation;
+using srm::test::KnownMap;
+
+namespace
+{
+    GoalFilter everything(double information = 100.0)
+    {
+        GoalFilter f;
+        f.blacklisted = [](const Position &) { return false; };
+        f.information = [information](const Position &) { return information; };
+        f.minInformation = 10.0;
+        return f;
+    }
+
+    /** A frontier cluster of the cells of the column x = \a column, rows [y0, y1). */
+    FrontierCluster column(const GridGeometry &g, int column, int y0, int y1)
+    {
+        FrontierCluster c;
+        for (int y = y0; y < y1; ++y)
+            c.cells.push_back(Index(column, y));
+        c.centroid = g.cellCenter(Index(column, (y0 + y1) / 2));
+        return c;
+    }
+
+    /** A road map along y = 1.5 through the door: vertices every 0.5 m from x = 0.5 to 3.5, Valid edges. */
+    RoadMap corridorRoadMap()
+    {
+        RoadMap rm;
+        for (int k = 0; k <= 6; ++k)
+            rm.addVertex(Position(0.5 + 0.5 * k, 1.5));
+        for (std::size_t k = 0; k + 1 < rm.vertexCount(); ++k)
+            rm.addEdge(k, k + 1, EdgeValidity::Valid);
+        return rm;
+    }
+
+    const Position kRobot(0.5, 0.8);
+}  // namespace
+
+TEST(PlannerBackend, FactoryKnowsEveryNameAndRefusesOthers)
+{
+    KnownMap map;
+    RoadMap rm;
+    const auto names = plannerBackendNames();
+    ASSERT_GE(names.size(), 5u);
+    EXPECT_EQ(names[0], "srm");
+    EXPECT_EQ(names[1], "grid");
+    for (const std::string &n : names)
+    {
+        const auto b = createPlannerBackend(n, map.context, rm, BackendOptions());
+        EXPECT_EQ(b->name(), n);
+        EXPECT_EQ(b->failureIsFinal(), n == "grid") << n;
+        EXPECT_EQ(b->hasRelaxedDistances(), n == "srm") << n;
+    }
+    try
+    {
+        createPlannerBackend("bogus", map.context, rm, BackendOptions());
+        FAIL() << "no exception";
+    }
+    catch (const InvalidArgument &e)
+    {
+        EXPECT_NE(std::string(e.what()).find("'bogus'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("srm, grid, rrtstar"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(SamplingBackend(map.context, "grid", BackendOptions()), InvalidArgument);
+}
+
+TEST(GridBackend, DistancesAreTheGridSearchOverCellsWithThePlanningClearance)
+{
+    KnownMap map;
+    GridBackend backend(map.context);
+    ASSERT_TRUE(backend.computeDistances(kRobot, false));
+    const GridGeometry &g = map.grid.geometry();
+    // Independent: GridSearch over the cells whose clearance admits the planning radius.
+    GridSearch search(g);
+    search.run({g.linear(*g.worldToCell(kRobot))}, [&](const Index &c)
+               { return map.grid.state(c) == CellState::Free && map.field.distance(c) >= map.context.planRadius(); });
+    for (int y = 0; y < g.height; y += 3)
+        for (int x = 0; x < g.width; x += 3)
+        {
+            const std::size_t c = g.linear(Index(x, y));
+            EXPECT_EQ(backend.distance(c), search.distance(c)) << x << ", " << y;
+        }
+    // Beyond the door: reached, and no shorter than the straight line.
+    const std::size_t beyond = g.linear(*g.worldToCell(Position(3.0, 0.8)));
+    EXPECT_TRUE(std::isfinite(backend.distance(beyond)));
+    EXPECT_GE(backend.distance(beyond), (Position(3.0, 0.8) - kRobot).norm());
+    // In the wall: not reached.
+    EXPECT_FALSE(std::isfinite(backend.distance(g.linear(*g.worldToCell(Position(2.02, 0.8))))));
+
+    KnownMap closed(srm::test::roomWithDoor(false));
+    GridBackend shut(closed.context);
+    shut.computeDistances(kRobot, false);
+    EXPECT_FALSE(std::isfinite(shut.distance(beyond)));
+}
+
+TEST(GridBackend, GoalIsTheNearestReachableCellThatPromisesEnough)
+{
+    KnownMap map;
+    GridBackend backend(map.context);
+    backend.computeDistances(kRobot, false);
+    const GridGeometry &g = map.grid.geometry();
+    const FrontierCluster cluster = column(g, 60, 10, 50);  // beyond the door, x = 3.0 m
+    const GoalChoice choice = backend.goalFor(cluster, everything());
+    ASSERT_TRUE(choice.goal);
+    EXPECT_FALSE(choice.atRobot);
+    // The nearest reached cell of the cluster (the first of the ones tried).
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Index &c : cluster.cells)
+        nearest = std::min(nearest, backend.distance(g.linear(c)));
+    EXPECT_DOUBLE_EQ(choice.goal->distance, nearest);
+    EXPECT_DOUBLE_EQ(backend.distance(g.linear(*g.worldToCell(choice.goal->position))), nearest);
+    EXPECT_DOUBLE_EQ(choice.goal->information, 100.0);
+
+    // Too little information: no goal. Everything blacklisted: no goal.
+    EXPECT_FALSE(backend.goalFor(cluster, everything(5.0)).goal);
+    GoalFilter none = everything();
+    none.blacklisted = [](const Position &) { return true; };
+    EXPECT_FALSE(backend.goalFor(cluster, none).goal);
+
+    // A cluster at the robot's own cell: the robot stands there (and has scanned).
+    const Index here = *g.worldToCell(kRobot);
+    const GoalChoice at = backend.goalFor(column(g, here.x(), here.y(), here.y() + 1), everything());
+    EXPECT_FALSE(at.goal);
+    EXPECT_TRUE(at.atRobot);
+}
+
+TEST(GridBackend, PlansAValidShortcutPathThroughTheDoor)
+{
+    KnownMap map;
+    GridBackend backend(map.context);
+    backend.computeDistances(kRobot, false);
+    planners::TargetCandidate target;
+    target.position = Position(3.2, 0.8);
+    const auto path = backend.plan(kRobot, target);
+    ASSERT_TRUE(path);
+    ASSERT_GE(path->size(), 3u);  // it has to turn at the door
+    EXPECT_EQ(path->front(), kRobot);
+    EXPECT_LT((path->back() - target.position).norm(), 0.05);
+    EXPECT_EQ(map.invalidSamples(*path), 0u);
+
+    KnownMap closed(srm::test::roomWithDoor(false));
+    GridBackend shut(closed.context);
+    shut.computeDistances(kRobot, false);
+    EXPECT_FALSE(shut.plan(kRobot, target));
+}
+
+TEST(SamplingBackend, PlansValidPathsAndEqualSeedsGiveEqualPaths)
+{
+    planners::TargetCandidate target;
+    target.position = Position(3.2, 0.8);
+    for (const std::string name : {"rrtconnect", "rrtstar", "rrt"})
+    {
+        std::vector<Position> first;
+        for (int run = 0; run < 2; ++run)
+        {
+            KnownMap map;
+            BackendOptions o;
+            o.iterations = 5000;
+            o.planningTime = 10.0;
+            SamplingBackend backend(map.context, name, o);
+            backend.computeDistances(kRobot, false);
+            const auto path = backend.plan(kRobot, target);
+            ASSERT_TRUE(path) << name;
+            EXPECT_EQ(path->front(), kRobot);
+            EXPECT_LT((path->back() - target.position).norm(), 1e-9) << name;
+            EXPECT_EQ(map.invalidSamples(*path), 0u) << name;
+            if (run == 0)
+                first = *path;
+            else
+                EXPECT_EQ(*path, first) << name << ": same seed, different path";
+        }
+    }
+}
+
+TEST(RoadMapBackend, DistancesAreDijkstraOnTheRoadMapFromTheVerticesTheRobotReaches)
+{
+    KnownMap map;
+    RoadMap rm = corridorRoadMap();
+    RoadMapBackend backend(map.context, rm, BackendOptions());
+    EXPECT_EQ(backend.prepare(), 0u);  // every edge is Valid already
+    ASSERT_TRUE(backend.computeDistances(kRobot, false));
+    const auto &d = backend.vertexDistances();
+    ASSERT_EQ(d.size(), rm.vertexCount());
+    // Independent: sources are the first 5 (query connections) of the 6 nearest vertices that a free motion from
+    // the robot reaches; a vertex's distance is the least straight offset to a source plus the path length on G.
+    std::vector<std::size_t> sources;
+    for (const std::size_t s : rm.nearestK(kRobot, 6))
+        if (sources.size() < 5 && map.context.motionAllowed(kRobot, rm.vertex(s).position, true))
+            sources.push_back(s);
+    ASSERT_FALSE(sources.empty());
+    for (std::size_t v = 0; v < rm.vertexCount(); ++v)
+    {
+        double best = std::numeric_limits<double>::infinity();
+        for (const std::size_t s : sources)
+            if (const auto p = rm.dijkstra(s, v))
+                best = std::min(best, (rm.vertex(s).position - kRobot).norm() + p->cost);
+        EXPECT_NEAR(d[v], best, 1e-9) << v;
+    }
+
+    // Goal: a vertex that sees the cluster; the nearest on G among those promising enough.
+    FrontierCluster cluster = column(map.grid.geometry(), 70, 20, 40);
+    cluster.vertices = {4, 5, 6};
+    const GoalChoice choice = backend.goalFor(cluster, everything());
+    ASSERT_TRUE(choice.goal);
+    ASSERT_TRUE(choice.goal->vertex);
+    EXPECT_EQ(*choice.goal->vertex, 4u);
+    EXPECT_DOUBLE_EQ(choice.goal->distance, d[4]);
+    EXPECT_EQ(choice.goal->position, rm.vertex(4).position);
+
+    // The strategy's distances between candidates are distances on G.
+    planners::TargetCandidate a, b;
+    a.vertex = 0;
+    b.vertex = 6;
+    EXPECT_NEAR(backend.distanceBetween()(a, b), 3.0, 1e-9);
+}
+
+TEST(RoadMapBackend, PlansAValidPathOnTheRoadMapAndKeepsWhatItLearnt)
+{
+    KnownMap map;
+    RoadMap rm = corridorRoadMap();
+    rm.addVertex(Position(2.025, 0.5));  // a vertex in the wall's line, joined by an edge through the wall
+    rm.addEdge(1, 7, EdgeValidity::Unchecked);
+    RoadMapBackend backend(map.context, rm, BackendOptions());
+    EXPECT_EQ(backend.prepare(), 1u);  // settled: the edge into the wall is blocked on the known map
+    backend.computeDistances(kRobot, false);
+    planners::TargetCandidate target;
+    target.position = rm.vertex(6).position;
+    target.vertex = 6;
+    const auto path = backend.plan(kRobot, target);
+    ASSERT_TRUE(path);
+    EXPECT_EQ(path->front(), kRobot);
+    EXPECT_LT((path->back() - target.position).norm(), 1e-9);
+    EXPECT_EQ(map.invalidSamples(*path), 0u);
+    EXPECT_GE(rm.vertexCount(), 8u);  // the road map is G itself, not a copy
+}

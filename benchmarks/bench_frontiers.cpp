@@ -17,6 +17,12 @@
 // copy is refreshed from the recorder's road map (vertex ids are stable) and the open flags of the vertices it had are
 // carried over, so pruning accumulates along the tour as in an exploration. Timing: wall clock around detect() only.
 //
+// Maps (--maps): embedded maps, tilings "tiled:<map>:<C>x<R>" (evaluation/TiledMaps.h) or map_server YAMLs (a map
+// without a start starts at defaultStart()); --detectors picks the variants (srm-unpruned costs seconds per call on
+// large maps). When srm runs with srm-unpruned and naive, the summary checks the output: the same clusters (cells and
+// vertices, in any order) and gains as the unpruned detector, and only frontier cells of the full scan. The CSV's last
+// column is the explored area (known free cells) [m^2] that scripts/plot_frontier_scaling.py plots against.
+//
 // Output: a table per map, a summary (median time per call over 5 neighbouring samples at the start, middle and end
 // of the tour, and its ratio to the faster baseline, min(wfd, naive)), an optional CSV (--csv, written to FILE.tmp
 // and renamed) and an optional PNG of a snapshot of map3 at 50 % of its tour (--snapshot-png).
@@ -29,6 +35,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -41,9 +48,11 @@
 #include "srm/OccupancyGrid.h"
 #include "srm/RoadMap.h"
 #include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/ExplorationStart.h"
 #include "srm/evaluation/Render.h"
 #include "srm/evaluation/ScriptedTour.h"
 #include "srm/evaluation/Snapshot.h"
+#include "srm/evaluation/TiledMaps.h"
 #include "srm/evaluation/World.h"
 
 namespace ev = srm::evaluation;
@@ -58,9 +67,63 @@ namespace
         std::vector<std::string> maps{"map1", "map2", "map3", "map4"};
         long stride{10};
         unsigned long seed{1};
+        std::vector<std::string> detectors{"srm", "srm-notified", "srm-never", "srm-unpruned", "wfd", "naive"};
         std::string csv;
         std::string snapshotPng;
     };
+
+    /** A map argument: an embedded map, a tiling "tiled:<map>:<C>x<R>" (TiledMaps.h) or a map_server YAML. */
+    bool isMapArgument(const std::string &m)
+    {
+        return ev::isEmbeddedMap(m) || ev::isTiledMapName(m) ||
+               (m.size() > 5 && m.compare(m.size() - 5, 5, ".yaml") == 0);
+    }
+
+    /** The world of a map argument. */
+    ev::World loadWorld(const std::string &m)
+    {
+        if (ev::isEmbeddedMap(m) || ev::isTiledMapName(m))
+        {
+            const auto rendered = ev::isEmbeddedMap(m) ? ev::renderEmbeddedMap(m, resolution)
+                                                       : ev::renderTiledMap(m, resolution);
+            return ev::World(rendered.map, rendered.labels, m, rendered.start);
+        }
+        return ev::World::load(m);
+    }
+
+    /** The tour of \a world from its start (a YAML map without one: ev::defaultStart()). */
+    ev::ScriptedTour makeTour(const ev::World &world)
+    {
+        const ev::ScriptedTourOptions options;
+        return ev::ScriptedTour(world, world.start() ? *world.start() : ev::defaultStart(world, options.robotRadius),
+                                options);
+    }
+
+    /** The clusters of \a r as sorted (cells, vertices) pairs, to compare results whatever their order. */
+    std::vector<std::pair<std::vector<std::size_t>, std::vector<std::size_t>>> canonical(const srm::FrontierResult &r,
+                                                                                     const srm::GridGeometry &g)
+    {
+        std::vector<std::pair<std::vector<std::size_t>, std::vector<std::size_t>>> out;
+        for (const auto &c : r.clusters)
+        {
+            std::vector<std::size_t> cells;
+            for (const auto &i : c.cells)
+                cells.push_back(g.linear(i));
+            std::sort(cells.begin(), cells.end());
+            out.emplace_back(std::move(cells), c.vertices);
+        }
+        std::sort(out.begin(), out.end());
+        return out;
+    }
+
+    /** Number of Free cells of \a grid times the cell area [m^2]: the explored area. */
+    double knownFreeArea(const srm::OccupancyGrid &grid)
+    {
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < grid.geometry().cellCount(); ++i)
+            n += grid.state(i) == srm::CellState::Free ? 1 : 0;
+        return static_cast<double>(n) * grid.geometry().resolution * grid.geometry().resolution;
+    }
 
     struct Variant
     {
@@ -70,7 +133,7 @@ namespace
         srm::RoadMap roadMap;
     };
 
-    std::vector<Variant> makeVariants()
+    std::vector<Variant> makeVariants(const std::vector<std::string> &names)
     {
         std::vector<Variant> v;
         srm::FrontierOptions track;  // defaults: pruning, TrackGrid
@@ -84,7 +147,11 @@ namespace
         v.push_back({"srm-unpruned", srm::createFrontierDetector(srm::FrontierMethod::SrmUnpruned, track), false, {}});
         v.push_back({"wfd", srm::createFrontierDetector(srm::FrontierMethod::Wavefront, track), false, {}});
         v.push_back({"naive", srm::createFrontierDetector(srm::FrontierMethod::Naive, track), false, {}});
-        return v;
+        std::vector<Variant> chosen;
+        for (auto &var : v)
+            if (std::find(names.begin(), names.end(), var.name) != names.end())
+                chosen.push_back(std::move(var));
+        return chosen;
     }
 
     /** \a copy becomes \a truth, keeping its own open flags for the vertices it already had. */
@@ -186,7 +253,12 @@ int main(int argc, char **argv)
     CLI::App app{"Frontier detection along the scripted tours: SRM with / without pruning vs WFD and naive"};
     app.add_option("--maps", opt.maps, "Embedded maps")
         ->delimiter(',')
-        ->check(srm::benchmarks::embeddedMap)
+        ->check(CLI::Validator([](std::string &m) { return isMapArgument(m) ? std::string() : "unknown map '" + m + "'"; },
+                               "MAP"))
+        ->capture_default_str();
+    app.add_option("--detectors", opt.detectors, "Detectors to run (srm, srm-notified, srm-never, srm-unpruned, wfd, naive)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"srm", "srm-notified", "srm-never", "srm-unpruned", "wfd", "naive"}))
         ->capture_default_str();
     app.add_option("--stride", opt.stride, "Detect every K-th pose of the tour")
         ->check(CLI::Range(1L, 1000000L))
@@ -216,7 +288,8 @@ int main(int argc, char **argv)
             return 1;
         }
         csv << "map,step,tour_time_s,vertices,detector,time_ms,cells_visited,frontier_cells,clusters,"
-               "vertices_checked,vertices_open,vertices_rechecked,vertices_reopened,vertices_closed,changed_cells\n";
+               "vertices_checked,vertices_open,vertices_rechecked,vertices_reopened,vertices_closed,changed_cells,"
+               "explored_area_m2\n";
     }
 
     std::printf("Frontier detection along the scripted tour (0.05 m, stride %ld scans, seed %lu, default options: "
@@ -225,13 +298,12 @@ int main(int argc, char **argv)
     std::vector<std::string> summary;
     for (const auto &name : opt.maps)
     {
-        const auto rendered = ev::renderEmbeddedMap(name, resolution);
-        const ev::World world(rendered.map, rendered.labels, rendered.name, rendered.start);
-        const ev::ScriptedTour tour(world);
+        const ev::World world = loadWorld(name);
+        const ev::ScriptedTour tour = makeTour(world);
         ev::TourRecorderOptions ro;
         ro.seed = static_cast<std::uint_fast32_t>(opt.seed);
         ev::TourRecorder recorder(world, tour, ro);
-        auto variants = makeVariants();
+        auto variants = makeVariants(opt.detectors);
         const std::size_t nv = variants.size();
         auto index = [&](const std::string &n)
         {
@@ -241,7 +313,11 @@ int main(int argc, char **argv)
             return nv;
         };
         const std::size_t iSrm = index("srm"), iNotified = index("srm-notified"), iWfd = index("wfd"),
-                          iNaive = index("naive");
+                          iNaive = index("naive"), iUnpruned = index("srm-unpruned");
+        // Same output: the pruned detector's clusters (cells and vertices) equal the unpruned one's, and every
+        // cell it reports is a frontier cell of the full scan (precision); counted over the samples.
+        std::size_t compared = 0, mismatches = 0, notInScan = 0;
+        std::vector<double> areas;
         const auto &poses = tour.poses();
 
         std::vector<std::vector<double>> times(nv);  // per variant, per sample [ms]
@@ -260,6 +336,8 @@ int main(int argc, char **argv)
             // Notified: every changed cell of every scan is reported.
             for (const std::uint32_t i : recorder.lastUpdate().changedCells)
             {
+                if (iNotified == nv)
+                    break;
                 const srm::Index c = recorder.grid().geometry().fromLinear(i);
                 variants[iNotified].detector->notifyChanged(c, c);
             }
@@ -273,6 +351,8 @@ int main(int argc, char **argv)
             const srm::Position robot = recorder.pose().position();
             tourTimes.push_back(tourTime);
             vertexCounts.push_back(truth.vertexCount());
+            areas.push_back(knownFreeArea(recorder.grid()));
+            std::vector<srm::FrontierResult> results(nv);
             for (std::size_t k = 0; k < nv; ++k)
             {
                 auto &var = variants[k];
@@ -283,7 +363,8 @@ int main(int argc, char **argv)
                     scratch = truth;
                 srm::RoadMap &rm = var.ownRoadMap ? var.roadMap : scratch;
                 const auto t0 = std::chrono::steady_clock::now();
-                const srm::FrontierResult r = var.detector->detect(recorder.grid(), rm, robot);
+                results[k] = var.detector->detect(recorder.grid(), rm, robot);
+                const srm::FrontierResult &r = results[k];
                 const double ms =
                     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
                 times[k].push_back(ms);
@@ -297,10 +378,25 @@ int main(int argc, char **argv)
                         << ms << ',' << r.stats.cellsVisited << ',' << r.cellCount() << ',' << r.clusters.size() << ','
                         << r.stats.verticesChecked << ',' << open << ',' << r.stats.verticesRechecked << ','
                         << r.stats.verticesReopened << ',' << r.stats.verticesClosed << ',' << r.stats.changedCells
-                        << '\n';
+                        << ',' << areas.back() << '\n';
+            }
+            if (iSrm < nv && iUnpruned < nv)
+            {
+                ++compared;
+                const auto &g = recorder.grid().geometry();
+                const bool same = canonical(results[iSrm], g) == canonical(results[iUnpruned], g) &&
+                                  results[iSrm].vertexGain == results[iUnpruned].vertexGain;
+                mismatches += same ? 0 : 1;
+            }
+            if (iSrm < nv && iNaive < nv)
+            {
+                const auto &g = recorder.grid().geometry();
+                const auto scan = results[iNaive].linearCells(g);
+                for (const std::size_t i : results[iSrm].linearCells(g))
+                    notInScan += std::binary_search(scan.begin(), scan.end(), i) ? 0 : 1;
             }
             const std::size_t n = tourTimes.size();
-            if ((n - 1) % 10 == 0 || recorder.done())
+            if (((n - 1) % 10 == 0 || recorder.done()) && iSrm < nv)
             {
                 std::printf("%6zu %7.1f %5zu |", s, tourTime, truth.vertexCount());
                 for (std::size_t k = 0; k < nv; ++k)
@@ -319,7 +415,7 @@ int main(int argc, char **argv)
         std::snprintf(line, sizeof line, "%s (%zu samples, %zu vertices at the end)", name.c_str(), n,
                       vertexCounts.empty() ? 0 : vertexCounts.back());
         summary.emplace_back(line);
-        std::string head = "  median ms per call        |";
+        std::string head = "  median ms per call                     |";
         for (const auto &var : variants)
             head += " " + std::string(12 - std::min<std::size_t>(12, var.name.size()), ' ') + var.name;
         head += " | ratio to min(wfd,naive):";
@@ -334,16 +430,17 @@ int main(int argc, char **argv)
             std::vector<double> toWfd;
             for (std::size_t i = starts[p]; i < starts[p] + w; ++i)
             {
-                const double base = std::min(times[iWfd][i], times[iNaive][i]);
+                auto at = [&](std::size_t k) { return k < nv ? times[k][i] : std::nan(""); };
+                const double base = std::fmin(at(iWfd), at(iNaive));
                 for (std::size_t k = 0; k < nv; ++k)
                 {
                     med[k].push_back(times[k][i]);
                     ratio[k].push_back(times[k][i] / base);
                 }
-                toWfd.push_back(times[iSrm][i] / times[iWfd][i]);
+                toWfd.push_back(at(iSrm) / at(iWfd));
             }
-            std::snprintf(line, sizeof line, "  %-6s t=%5.0f s |V|=%4zu |", labels[p], tourTimes[starts[p] + w / 2],
-                          vertexCounts[starts[p] + w / 2]);
+            std::snprintf(line, sizeof line, "  %-6s t=%5.0f s |V|=%4zu A=%6.0f m2 |", labels[p],
+                          tourTimes[starts[p] + w / 2], vertexCounts[starts[p] + w / 2], areas[starts[p] + w / 2]);
             std::string l = line;
             for (std::size_t k = 0; k < nv; ++k)
             {
@@ -369,6 +466,14 @@ int main(int argc, char **argv)
             worst += line;
         }
         summary.push_back(worst);
+        if (compared > 0 || iNaive < nv)
+        {
+            std::snprintf(line, sizeof line,
+                          "  same output: srm = srm-unpruned (clusters, vertices, gains) at %zu of %zu samples; srm cells "
+                          "not frontier cells of the full scan: %zu",
+                          compared - mismatches, compared, notInScan);
+            summary.emplace_back(line);
+        }
     }
 
     std::printf("\nSummary (median ms per call over 5 neighbouring samples; ratio = detector time / min(wfd, naive) "

@@ -33,6 +33,7 @@ add_library(srm_evaluation
     Snapshot.cpp
     Oracle.cpp
     PlanningProblems.cpp
+    TiledMaps.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedMapData.cpp
 )
 add_library(srm::evaluation ALIAS srm_evaluation)

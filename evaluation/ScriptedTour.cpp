@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "srm/Exceptions.h"
+#include "srm/GridSearch.h"
 
 namespace srm::evaluation
 {
@@ -159,72 +160,17 @@ namespace srm::evaluation
             return true;
         }
 
-        /** Octile distance between two cells [cells]. */
-        double octile(const Index &a, const Index &b)
-        {
-            const double dx = std::abs(a.x() - b.x()), dy = std::abs(a.y() - b.y());
-            return std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
-        }
-
-        /** Multi-goal grid A*: the cell path from \a from to the nearest (by path cost) of \a goals, as linear
-            indices, and the index of that goal in \a goals; nothing when none is reachable. */
+        /** The shortest path (GridSearch, cell indices from \a from) to the nearest of \a goals by path length, and
+            the index of that goal in \a goals; nothing when none is reachable. */
         std::optional<std::pair<std::vector<std::size_t>, std::size_t>> searchNearest(
-            const CellGraph &graph, std::size_t from, const std::vector<std::size_t> &goals)
+            GridSearch &search, const CellGraph &graph, std::size_t from, const std::vector<std::size_t> &goals)
         {
-            const GridGeometry &g = graph.geometry();
-            const std::size_t n = g.cellCount();
-            std::vector<int> goalSlot(n, -1);
-            std::vector<Index> goalCells;
-            for (std::size_t k = 0; k < goals.size(); ++k)
-            {
-                goalSlot[goals[k]] = static_cast<int>(k);
-                goalCells.push_back(g.fromLinear(goals[k]));
-            }
-            const auto heuristic = [&](std::size_t i)
-            {
-                const Index c = g.fromLinear(i);
-                double h = std::numeric_limits<double>::infinity();
-                for (const Index &goal : goalCells)
-                    h = std::min(h, octile(c, goal));
-                return h;
-            };
-
-            constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
-            std::vector<double> cost(n, std::numeric_limits<double>::infinity());
-            std::vector<std::size_t> parent(n, none);
-            std::vector<std::uint8_t> closed(n, 0);
-            using Entry = std::pair<double, std::size_t>;  // (f, cell): ties go to the lower cell index
-            std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-            cost[from] = 0.0;
-            open.emplace(heuristic(from), from);
-            while (!open.empty())
-            {
-                const std::size_t i = open.top().second;
-                open.pop();
-                if (closed[i] != 0)
-                    continue;
-                closed[i] = 1;
-                if (goalSlot[i] >= 0)
-                {
-                    std::vector<std::size_t> cells;
-                    for (std::size_t c = i; c != none; c = parent[c])
-                        cells.push_back(c);
-                    std::reverse(cells.begin(), cells.end());
-                    return std::make_pair(std::move(cells), static_cast<std::size_t>(goalSlot[i]));
-                }
-                graph.forEachMove(i,
-                                  [&](std::size_t m, double step)
-                                  {
-                                      const double c = cost[i] + step;
-                                      if (closed[m] == 0 && c < cost[m])
-                                      {
-                                          cost[m] = c;
-                                          parent[m] = i;
-                                          open.emplace(c + heuristic(m), m);
-                                      }
-                                  });
-            }
-            return std::nullopt;
+            const std::size_t reached =
+                search.run({from}, [&](const Index &c) { return graph.fits(c); }, goals, 1);
+            if (reached == GridSearch::NONE)
+                return std::nullopt;
+            const auto slot = static_cast<std::size_t>(std::find(goals.begin(), goals.end(), reached) - goals.begin());
+            return std::make_pair(search.pathTo(reached), slot);
         }
 
         /** Drop the interior points of collinear runs (and repeated points) of a polyline. */
@@ -400,9 +346,10 @@ namespace srm::evaluation
         waypoints_.push_back(TourWaypoint{s, 0, 0, 0.0});
         path_.push_back(s);
         std::size_t current = *entry;
+        GridSearch search(g);
         while (!goals.empty())
         {
-            auto found = searchNearest(graph, current, goals);
+            auto found = searchNearest(search, graph, current, goals);
             if (!found)
                 break;  // cannot happen: every goal is reachable
             const auto &[cells, slot] = *found;

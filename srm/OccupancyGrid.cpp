@@ -39,6 +39,7 @@ namespace srm
         require(freeThreshold > 0.0 && freeThreshold < 0.5, "freeThreshold", freeThreshold, "(0, 0.5)");
         require(occupiedThreshold > 0.5 && occupiedThreshold < 1.0, "occupiedThreshold", occupiedThreshold,
                 "(0.5, 1)");
+        require(missMargin >= 0.0 && std::isfinite(missMargin), "missMargin", missMargin, "finite and >= 0 [m]");
     }
 
     OccupancyGrid::OccupancyGrid(const GridGeometry &geometry, const SensorModel &model)
@@ -191,9 +192,14 @@ namespace srm
         for (std::size_t b = 0; b < beams; ++b)
         {
             const double a = scan.beamAngle(b);
-            const double r = scan.freeLength(b) + (scan.isHit(b) ? hitNudge : 0.0);
+            const bool hit = scan.isHit(b);
+            const double r = scan.freeLength(b) + (hit ? hitNudge : 0.0);
             const Position end = origin + r * Position(std::cos(a), std::sin(a));
-            traverseSegment(geometry_, origin, end, [&](const Index &c, double, double) {
+            // Cells entered within missMargin before a return are not cleared (SensorModel::missMargin).
+            const double clearUntil = hit ? (r - model_.missMargin) / r : 2.0;
+            traverseSegment(geometry_, origin, end, [&](const Index &c, double tEnter, double) {
+                if (tEnter > clearUntil)
+                    return true;
                 const std::size_t i = geometry_.linear(c);
                 if (stamp_[i] != hitStamp && stamp_[i] != missStamp)
                 {

@@ -40,6 +40,11 @@ namespace srm
         double freeThreshold{0.45};
         /** \brief A cell with probability above this is Occupied, in (0.5, 1). */
         double occupiedThreshold{0.55};
+        /** \brief [m], >= 0: a beam that returned does not clear the cells it enters within this distance before
+            its return. Range noise pushes some returns past the wall cell that a beam only clips at a grazing
+            angle; without the margin that true wall cell would be cleared, and held Free. About three standard
+            deviations of the range noise (the simulated laser's is 1 cm); 0 gives the plain model. */
+        double missMargin{0.03};
 
         /** \brief Check the ranges above. \throw InvalidArgument naming the field and its value. */
         void validate() const;

@@ -144,6 +144,8 @@ namespace srm::python
                 .def_readwrite("clamping_max", &SensorModel::clampingMax)
                 .def_readwrite("free_threshold", &SensorModel::freeThreshold)
                 .def_readwrite("occupied_threshold", &SensorModel::occupiedThreshold)
+                .def_readwrite("miss_margin", &SensorModel::missMargin,
+                               "[m]: a returned beam does not clear the cells it enters this near its return.")
                 .def("validate", &SensorModel::validate);
 
             py::class_<GainRays>(m, "GainRays")

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
+#include <utility>
 #include <set>
 
 #include "srm/Exceptions.h"
@@ -127,6 +129,45 @@ TEST(OccupancyGrid, BeamClearsCellsAndMarksItsEnd)
     ASSERT_EQ(update.changedCells.size(), 21u);
     for (const auto i : update.changedCells)
         EXPECT_NE(grid.state(grid.geometry().fromLinear(i)), CellState::Unknown);
+}
+
+TEST(OccupancyGrid, AReturnPushedPastAClippedCellDoesNotClearIt)
+{
+    // A grazing beam that only clips a cell (a chord under 2 cm), with a return 1 cm past that chord (range noise
+    // pushing a wall's return past the wall cell): the clipped cell lies within missMargin (3 cm) before the return
+    // and must not be cleared; without the margin (the plain model) it is. The cells are found with
+    // traverseSegment(), the grid's own traversal.
+    const GridGeometry g = geometry();
+    const Position origin(0.0123, 0.0171);
+    const double angle = 0.3;
+    const Position dir(std::cos(angle), std::sin(angle));
+    std::optional<std::pair<Index, double>> clipped;  // the cell and where the beam leaves it [m]
+    srm::traverseSegment(g, origin, origin + 3.0 * dir, [&](const Index &c, double t0, double t1) {
+        if (t0 * 3.0 > 0.5 && (t1 - t0) * 3.0 < 0.02)
+        {
+            clipped = std::make_pair(c, t1 * 3.0);
+            return false;
+        }
+        return true;
+    });
+    ASSERT_TRUE(clipped) << "no clipped cell on the beam";
+    const double range = clipped->second + 0.01;
+
+    OccupancyGrid withMargin(g);
+    withMargin.integrateScan(singleBeam(origin.x(), origin.y(), angle, range));
+    EXPECT_EQ(withMargin.state(clipped->first), CellState::Unknown);
+    EXPECT_EQ(withMargin.state(*g.worldToCell(origin + 0.3 * dir)), CellState::Free);   // far before the return
+    EXPECT_EQ(withMargin.state(*g.worldToCell(origin + range * dir)), CellState::Occupied);
+
+    srm::SensorModel plain;
+    plain.missMargin = 0.0;
+    OccupancyGrid without(g, plain);
+    without.integrateScan(singleBeam(origin.x(), origin.y(), angle, range));
+    EXPECT_EQ(without.state(clipped->first), CellState::Free);
+
+    srm::SensorModel bad;
+    bad.missMargin = -0.01;
+    EXPECT_THROW(OccupancyGrid(g, bad), srm::InvalidArgument);
 }
 
 TEST(OccupancyGrid, BeamWithoutReturnMarksNoObstacle)

@@ -104,7 +104,18 @@ namespace srm
             robot_ = robot;
             if (!search_)
                 search_.emplace(g);
-            const auto startCell = g.worldToCell(robot);
+            // From a place no longer valid for planning (walls seen close by), the search starts where the escape
+            // motion leads (PlanningContext::escapePoint()), as plan() does: the robot's own cell may have no
+            // neighbour with the planning clearance, and nothing would be reached.
+            from_ = robot;
+            offset_ = 0.0;
+            if (!context_->fitsForPlanning(robot))
+                if (const auto escape = context_->escapePoint(robot))
+                {
+                    from_ = *escape;
+                    offset_ = (*escape - robot).norm();
+                }
+            const auto startCell = g.worldToCell(from_);
             searched_ = startCell.has_value();
             if (!searched_)
                 return true;
@@ -116,7 +127,7 @@ namespace srm
 
         double GridBackend::distance(std::size_t cell) const
         {
-            return searched_ ? search_->distance(cell) : std::numeric_limits<double>::infinity();
+            return searched_ ? search_->distance(cell) + offset_ : std::numeric_limits<double>::infinity();
         }
 
         GoalChoice GridBackend::goalFor(const FrontierCluster &cluster, const GoalFilter &filter)
@@ -164,9 +175,11 @@ namespace srm
             if (!gc || !std::isfinite(distance(g.linear(*gc))))
                 return std::nullopt;
             std::vector<Position> cells;
+            if (from_ != robot)
+                cells.push_back(robot);  // the escape motion first
             for (const std::size_t c : search_->pathTo(g.linear(*gc)))
                 cells.push_back(g.cellCenter(g.fromLinear(c)));
-            cells.front() = robot;  // the robot's exact position instead of its cell centre
+            cells[from_ != robot ? 1 : 0] = from_;  // the exact start instead of its cell centre
             return context_->shortcut(cells);
         }
 

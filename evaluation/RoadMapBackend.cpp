@@ -53,8 +53,11 @@ namespace srm
             // neighbour edges make many edges through space unknown when they were added), and the candidates'
             // distances on G use the Valid edges (kUncheckedFactor), so that a goal seems near only when a known way
             // leads there.
-            return planners::settleKnownEdges(*roadMap_, context_->grid(), *context_->planSetup()->getSpaceInformation())
-                .invalid;
+            // Valid edges are checked again too: walls seen since they were checked (or the range noise thickening a
+            // wall) may block them, and a search trusts Valid edges.
+            const planners::SettledEdges settled = planners::settleKnownEdges(
+                *roadMap_, context_->grid(), *context_->planSetup()->getSpaceInformation(), true);
+            return settled.invalid + settled.revoked;
         }
 
         bool RoadMapBackend::hasRelaxedDistances() const
@@ -192,10 +195,10 @@ namespace srm
         std::optional<std::vector<Position>> RoadMapBackend::plan(const Position &robot,
                                                                   const planners::TargetCandidate &target)
         {
-            // What the query learnt (edges found blocked or free, repairs) is written into G. So are its start and
-            // goal vertices, as the loop has always done.
+            // What the query learnt (edges found blocked or free, repairs) is written into G; its start and goal
+            // vertices are not (they are no places of the map, and G would gain two per decision).
             return context_->solve([this] { return planner_; }, robot, target.position, options_.planningTime, 0,
-                                   [this] { planner_->commitToRoadMap(true); });
+                                   [this] { planner_->commitToRoadMap(false); });
         }
 
         bool RoadMapBackend::failureIsFinal() const

@@ -211,7 +211,8 @@ namespace srm
                 step);
         }
 
-        SettledEdges settleKnownEdges(RoadMap &roadMap, const OccupancyGrid &grid, const ompl::base::SpaceInformation &si)
+        SettledEdges settleKnownEdges(RoadMap &roadMap, const OccupancyGrid &grid, const ompl::base::SpaceInformation &si,
+                                      bool recheckValid)
         {
             SettledEdges out;
             const GridGeometry &g = grid.geometry();
@@ -221,11 +222,21 @@ namespace srm
             for (const auto &[u, v] : roadMap.edges())
             {
                 const RoadMapEdge *e = readOnly.edge(u, v);
-                if (e->validity != EdgeValidity::Unchecked)
+                if (e->validity == EdgeValidity::Invalid || (e->validity == EdgeValidity::Valid && !recheckValid))
                     continue;
+                const bool wasValid = e->validity == EdgeValidity::Valid;
                 const Position pu = roadMap.vertex(u).position, pv = roadMap.vertex(v).position;
                 toState(space, pu, 0.0, a.get());
                 toState(space, pv, 0.0, b.get());
+                if (wasValid)
+                {
+                    if (!si.checkMotion(a.get(), b.get()))
+                    {
+                        roadMap.addEdge(u, v, EdgeValidity::Invalid);
+                        ++out.revoked;
+                    }
+                    continue;
+                }
                 if (!si.checkMotion(a.get(), b.get()))
                 {
                     roadMap.addEdge(u, v, EdgeValidity::Invalid);  // through addEdge(): components change

@@ -103,7 +103,8 @@ namespace srm
             virtual bool failureIsFinal() const = 0;
         };
 
-        /** \brief Goals on the grid: the loop's distances are a Dijkstra (GridSearch) from the robot's cell over the
+        /** \brief Goals on the grid: the loop's distances are a Dijkstra (GridSearch) from the robot's cell (from its
+            escape point, PlanningContext::escapePoint(), when walls seen since make its place too tight) over the
             Free cells with the planning clearance; a cluster's goal is its reachable cell nearest to the robot whose
             scan promises the minimum information (of about 8 tried, nearest first). Plans are the grid's shortest
             path, shortcut by line of sight (the navfn-like planner of explore_lite's stack); exact, so a failure is
@@ -129,6 +130,8 @@ namespace srm
             std::optional<GridSearch> search_;
             bool searched_{false};
             Position robot_{0.0, 0.0};
+            Position from_{0.0, 0.0};  // where the search starts: the robot, or its escape point
+            double offset_{0.0};       // [m] from the robot to from_
         };
 
         /** \brief Goals as GridBackend; plans by an OMPL sampling planner in the planning setup, chosen by name

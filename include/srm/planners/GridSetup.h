@@ -113,6 +113,8 @@ namespace srm
             std::size_t invalid{0};
             /** \brief Unchecked edges through known cells only and free, now Valid. */
             std::size_t valid{0};
+            /** \brief Valid edges found blocked on the map as it is now (recheckValid), now Invalid. */
+            std::size_t revoked{0};
             /** \brief Unchecked edges that cross Unknown cells and are free so far: they stay Unchecked. */
             std::size_t unchecked{0};
         };
@@ -124,10 +126,12 @@ namespace srm
             reconnection and a second search. This checks each Unchecked edge once with \a si's motion validator:
             blocked -> Invalid (kept as an Invalid edge, which searches skip and which no longer joins components); free and through cells that are
             all known (Free or Occupied) in \a grid -> Valid, a fact that cannot change while those cells do not;
-            otherwise it stays Unchecked. Valid and Invalid edges are not looked at. O(Unchecked edges x their
-            length in cells). @throw InvalidArgument when \a si's space is not planar. */
+            otherwise it stays Unchecked. Invalid edges are not looked at; Valid edges only with \a recheckValid:
+            a Valid edge blocked on the map as it is now (walls seen since it was checked, the range noise
+            thickening a wall) becomes Invalid. O(edges looked at x their length in cells).
+            @throw InvalidArgument when \a si's space is not planar. */
         SettledEdges settleKnownEdges(RoadMap &roadMap, const OccupancyGrid &grid,
-                                      const ompl::base::SpaceInformation &si);
+                                      const ompl::base::SpaceInformation &si, bool recheckValid = false);
     }  // namespace planners
 }  // namespace srm
 

@@ -240,8 +240,13 @@ TEST(RoadMapBackend, PlansAValidPathOnTheRoadMapAndKeepsWhatItLearnt)
     RoadMap rm = corridorRoadMap();
     rm.addVertex(Position(2.025, 0.5));  // a vertex in the wall's line, joined by an edge through the wall
     rm.addEdge(1, 7, EdgeValidity::Unchecked);
+    rm.addVertex(Position(3.5, 0.6));  // an edge that crosses the wall below the door, marked Valid (checked on an
+    rm.addEdge(0, 8, EdgeValidity::Valid);  // older map): it must be checked again
     RoadMapBackend backend(map.context, rm, BackendOptions());
-    EXPECT_EQ(backend.prepare(), 1u);  // settled: the edge into the wall is blocked on the known map
+    EXPECT_EQ(backend.prepare(), 2u);  // the edge into the wall settled Invalid, the Valid one revoked
+    EXPECT_EQ(rm.edge(1, 7)->validity, EdgeValidity::Invalid);
+    EXPECT_EQ(rm.edge(0, 8)->validity, EdgeValidity::Invalid);
+    EXPECT_EQ(rm.edge(0, 1)->validity, EdgeValidity::Valid);  // free: stays
     backend.computeDistances(kRobot, false);
     planners::TargetCandidate target;
     target.position = rm.vertex(6).position;
@@ -251,5 +256,29 @@ TEST(RoadMapBackend, PlansAValidPathOnTheRoadMapAndKeepsWhatItLearnt)
     EXPECT_EQ(path->front(), kRobot);
     EXPECT_LT((path->back() - target.position).norm(), 1e-9);
     EXPECT_EQ(map.invalidSamples(*path), 0u);
-    EXPECT_GE(rm.vertexCount(), 8u);  // the road map is G itself, not a copy
+    // The query's start and goal vertices are not left in G; what it learnt is (the road map is G itself).
+    EXPECT_EQ(rm.vertexCount(), 9u);
+}
+
+TEST(GridBackend, FromAPlaceTooTightForPlanningTheSearchStartsAtTheEscapePoint)
+{
+    // 0.1 m from the wall: the robot's cell and all its neighbours are below the 0.2 m planning clearance, so a search
+    // from its own cell reaches nothing (and the run would end "explored").
+    KnownMap map;
+    const Position tight(1.93, 0.8);
+    ASSERT_FALSE(map.context.fitsForPlanning(tight));
+    GridBackend backend(map.context);
+    ASSERT_TRUE(backend.computeDistances(tight, false));
+    const GridGeometry &g = map.grid.geometry();
+    const double d = backend.distance(g.linear(*g.worldToCell(Position(1.0, 0.8))));
+    ASSERT_TRUE(std::isfinite(d));
+    EXPECT_GE(d, 0.93 - 0.05);
+    planners::TargetCandidate target;
+    target.position = Position(1.0, 0.8);
+    const auto path = backend.plan(tight, target);
+    ASSERT_TRUE(path);
+    ASSERT_GE(path->size(), 2u);
+    EXPECT_EQ(path->front(), tight);
+    EXPECT_TRUE(map.context.motionAllowed(path->at(0), path->at(1)));  // the escape motion
+    EXPECT_EQ(map.invalidSamples(std::vector<Position>(path->begin() + 1, path->end())), 0u);
 }

@@ -17,6 +17,7 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include "srm/Exceptions.h"
+#include "srm/GridSearch.h"
 #include "srm/detail/Format.h"
 #include "srm/evaluation/Candidates.h"
 #include "srm/evaluation/ExplorationMaps.h"
@@ -447,6 +448,31 @@ namespace srm
                 m.exploredArea = static_cast<double>(maps.knownCells()) * maps.grid().geometry().cellArea();
                 m.decisions = result.decisions.size();
                 m.roadMapVertices = maps.roadMap().vertexCount();
+                countClustersLeft();
+            }
+
+            /** The clusters of the last detection, and those a grid search from the robot reaches over the cells where
+                it fits with the execution clearance, Unknown cells counted as free. */
+            void countClustersLeft()
+            {
+                const OccupancyGrid &grid = maps.grid();
+                const GridGeometry &g = grid.geometry();
+                auto &m = result.metrics;
+                m.clustersLeft = frontiers.clusters.size();
+                m.reachableClustersLeft = 0;
+                const auto cell = g.worldToCell(position());
+                if (!cell || frontiers.clusters.empty())
+                    return;
+                GridSearch search(g);
+                search.run({g.linear(*cell)}, [&](const Index &c)
+                           { return grid.state(c) != CellState::Occupied && maps.field().distance(c) >= execRadius; });
+                for (const FrontierCluster &cluster : frontiers.clusters)
+                    for (const Index &c : cluster.cells)
+                        if (std::isfinite(search.distance(g.linear(c))))
+                        {
+                            ++m.reachableClustersLeft;
+                            break;
+                        }
             }
 
             bool step()

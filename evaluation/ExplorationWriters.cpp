@@ -88,6 +88,8 @@ namespace srm
             o["collisions"] = m.collisions;
             o["edges_invalidated"] = m.edgesInvalidated;
             o["clusters_blocked"] = m.clustersBlocked;
+            o["clusters_left"] = m.clustersLeft;
+            o["reachable_clusters_left"] = m.reachableClustersLeft;
             o["scans"] = m.scans;
             o["road_map_vertices"] = m.roadMapVertices;
             if (oracleLength)

@@ -354,6 +354,10 @@ namespace srm::python
                 .def_readonly("collisions", &ExplorationMetrics::collisions)
                 .def_readonly("edges_invalidated", &ExplorationMetrics::edgesInvalidated)
                 .def_readonly("clusters_blocked", &ExplorationMetrics::clustersBlocked)
+                .def_readonly("clusters_left", &ExplorationMetrics::clustersLeft,
+                              "Frontier clusters of the last detection when the run ended.")
+                .def_readonly("reachable_clusters_left", &ExplorationMetrics::reachableClustersLeft,
+                              "Of clusters_left, those the robot could reach (unknown counted as free).")
                 .def_readonly("scans", &ExplorationMetrics::scans)
                 .def_readonly("road_map_vertices", &ExplorationMetrics::roadMapVertices)
                 .def_readonly("finished", &ExplorationMetrics::finished)
@@ -368,7 +372,8 @@ namespace srm::python
                               "travel_time", "compute_time", "mission_time", "mapping_time", "wall_time", "coverage",
                               "final_entropy", "explored_area", "reachable_free_area", "decisions", "replans",
                               "replans_blocked", "replans_explored", "replans_new_room", "blacklisted",
-                              "planning_failures", "collisions", "edges_invalidated", "clusters_blocked", "scans",
+                              "planning_failures", "collisions", "edges_invalidated", "clusters_blocked", "clusters_left",
+                              "reachable_clusters_left", "scans",
                               "road_map_vertices", "finished", "stop_reason"})
                             out[name] = self.attr(name);
                         return out;

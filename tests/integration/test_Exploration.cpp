@@ -232,6 +232,7 @@ TEST_P(ExplorationOnMap, ExploresCompletelyWithoutCollisions)
     EXPECT_EQ(r.metrics.map, map);
     EXPECT_EQ(r.metrics.seed, seed);
     EXPECT_EQ(r.metrics.labeller, "ground-truth");
+    EXPECT_LE(r.metrics.reachableClustersLeft, r.metrics.clustersLeft);
 
     // Sanity against the full-knowledge oracle tour.
     const double oracle = oracleTourLength(world, options);

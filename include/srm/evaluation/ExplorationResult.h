@@ -77,6 +77,10 @@ namespace srm
             std::size_t edgesInvalidated{0};  ///< road-map edges found blocked before decisions (srm planner)
             std::size_t clustersBlocked{0};   ///< frontier clusters given up: the robot reached its goal and scanned,
                                               ///< yet the goal still promised half its information (not observable)
+            /** \brief Frontier clusters of the last detection when the run ended, and how many of them the robot
+                could reach (a grid search from the robot over the cells where it fits with the execution clearance,
+                Unknown cells counted as free): a run that ends "explored" with reachable clusters left ended too early. */
+            std::size_t clustersLeft{0}, reachableClustersLeft{0};
             std::size_t scans{0};
             std::size_t roadMapVertices{0};
             bool finished{false};       ///< no reachable frontier cluster of the minimum size remains
@@ -94,7 +98,8 @@ namespace srm
 
         /** \brief Write metrics as JSON (keys: path_length_m, mission_time_s, travel_time_s, compute_time_s,
             mapping_time_s, wall_time_s, coverage, final_entropy_bits, explored_area_m2, reachable_free_area_m2,
-            decisions, replans, blacklisted, planning_failures, collisions, scans, road_map_vertices, finished,
+            decisions, replans, blacklisted, planning_failures, collisions, clusters_left, reachable_clusters_left,
+            scans, road_map_vertices, finished,
             stop_reason, strategy, planner, labeller, optimize, map, seed, oracle_path_length_m (when \a oracleLength
             is given), and per-decision timing summaries). Atomic (temporary file, then rename).
             \throw FileError naming the file. */

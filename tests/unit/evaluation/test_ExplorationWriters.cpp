@@ -52,6 +52,8 @@ TEST(ExplorationWriters, MetricsJsonRoundTripsThroughAJsonParser)
     EXPECT_TRUE(j.at("mission_time_s").is_null());                      // NaN has no JSON spelling
     EXPECT_NEAR(j.at("path_length_over_oracle").get<double>(), 1.2345678901234567, 1e-15);
     EXPECT_EQ(j.at("decisions"), 2);
+    EXPECT_EQ(j.at("clusters_left"), 0);
+    EXPECT_EQ(j.at("reachable_clusters_left"), 0);
     EXPECT_EQ(j.at("frontier_detection_time_s").at("median"), 0.5);
     EXPECT_EQ(j.at("frontier_detection_time_s").at("total"), 1.0);
     EXPECT_EQ(j.at("finished"), true);

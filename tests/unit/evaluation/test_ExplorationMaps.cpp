@@ -1,0 +1,103 @@
+/*********************************************************************
+ * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
+ *********************************************************************/
+
+// ExplorationMaps (sense -> update) and frontierCandidates() (frontier clusters -> goals) on a small known world.
+
+#include <gtest/gtest.h>
+
+#include <ompl/util/RandomNumbers.h>
+
+#include "ExplorationTestMaps.h"
+#include "srm/evaluation/Candidates.h"
+#include "srm/evaluation/ExplorationMaps.h"
+#include "srm/evaluation/Laser.h"
+#include "srm/evaluation/Oracle.h"
+
+using namespace srm;
+using namespace srm::evaluation;
+using srm::test::KnownMap;
+
+namespace
+{
+    const Position kStart(0.5, 0.8);
+
+    struct Maps
+    {
+        World world{srm::test::roomWithDoor()};
+        ompl::RNG rng{5};
+        ExplorationMaps maps{OccupancyGrid(world.geometry()),
+                             1.0,
+                             0.25,
+                             RoadMapParams(),
+                             std::make_unique<GeometricLabeller>(),
+                             reachableFreeCells(world, kStart, 0.2),
+                             [this] { return rng.uniform01(); }};
+    };
+}  // namespace
+
+TEST(ExplorationMaps, OneScanUpdatesEveryLayerAndTheCoverage)
+{
+    Maps m;
+    EXPECT_EQ(m.maps.knownCells(), 0u);
+    EXPECT_EQ(m.maps.coverage(), 0.0);
+    ASSERT_GT(m.maps.reachableCount(), 0u);
+    Laser laser(LaserConfig(), 3);
+    m.maps.integrate(laser.scan(m.world, Pose2D{kStart.x(), kStart.y(), 0.0}));
+    const OccupancyGrid &grid = m.maps.grid();
+    EXPECT_EQ(m.maps.knownCells(), grid.geometry().cellCount() - grid.count(CellState::Unknown));
+    EXPECT_GT(m.maps.roadMap().vertexCount(), 1u);  // Alg. 1 grew G from the scan
+    // Independent: the known share of the reachable free cells.
+    std::size_t seen = 0;
+    for (std::size_t i = 0; i < grid.geometry().cellCount(); ++i)
+        seen += m.maps.reachable()[i] != 0 && grid.state(i) != CellState::Unknown ? 1 : 0;
+    EXPECT_DOUBLE_EQ(m.maps.coverage(), static_cast<double>(seen) / static_cast<double>(m.maps.reachableCount()));
+    EXPECT_GT(m.maps.coverage(), 0.2);
+    EXPECT_LT(m.maps.coverage(), 1.0);  // the room behind the wall is not seen through the door from here
+    // The distance field follows the obstacles seen.
+    const Index wall = *grid.geometry().worldToCell(Position(2.02, 0.8));
+    EXPECT_EQ(grid.state(wall), CellState::Occupied);
+    EXPECT_EQ(m.maps.field().distance(wall), 0.0);
+}
+
+TEST(Candidates, OneCandidatePerClusterThatIsNotGivenUp)
+{
+    KnownMap map;
+    GridBackend backend(map.context);
+    const GridGeometry &g = map.grid.geometry();
+    FrontierResult frontiers;
+    for (const int x : {30, 60})  // two columns of cells, in front of and behind the wall
+    {
+        FrontierCluster c;
+        for (int y = 10; y < 50; ++y)
+            c.cells.push_back(Index(x, y));
+        c.centroid = g.cellCenter(Index(x, 30));
+        frontiers.clusters.push_back(c);
+    }
+    GoalBook book(g, 0.5);
+    GoalFilter filter;
+    filter.blacklisted = [&book](const Position &p) { return book.isBlacklisted(p); };
+    filter.information = [](const Position &) { return 100.0; };
+    filter.minInformation = 10.0;
+    SemanticMap semantic(std::make_unique<GeometricLabeller>());
+    auto candidates = frontierCandidates(frontiers, backend, kStart, false, filter, book, semantic, g);
+    ASSERT_EQ(candidates.size(), 2u);
+    EXPECT_EQ(candidates[0].cluster, 0u);
+    EXPECT_EQ(candidates[1].cluster, 1u);
+    EXPECT_EQ(candidates[0].frontierCells, 40u);
+    EXPECT_LT(candidates[0].distance, candidates[1].distance);  // the one behind the wall is reached by the door
+
+    book.block(frontiers.clusters[1].cells);  // given up
+    candidates = frontierCandidates(frontiers, backend, kStart, false, filter, book, semantic, g);
+    ASSERT_EQ(candidates.size(), 1u);
+    EXPECT_EQ(candidates[0].cluster, 0u);
+
+    // A cluster at the robot's own cell is given up: the robot stands there and has scanned.
+    FrontierResult here;
+    FrontierCluster c;
+    c.cells.push_back(*g.worldToCell(kStart));
+    c.centroid = kStart;
+    here.clusters.push_back(c);
+    EXPECT_TRUE(frontierCandidates(here, backend, kStart, false, filter, book, semantic, g).empty());
+    EXPECT_EQ(book.blockedClusters(), 2u);
+}

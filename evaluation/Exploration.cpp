@@ -9,6 +9,7 @@
 
 #include "srm/evaluation/Exploration.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -66,7 +67,7 @@ namespace srm
                 if (o.strategy == "srm")
                 {
                     planners::SrmStrategyOptions so;
-                    so.lambda = o.lambda;
+                    so.lambda = o.decisionLambda;
                     return std::make_unique<planners::SrmStrategy>(so);
                 }
                 return planners::createStrategy(o.strategy);
@@ -126,6 +127,9 @@ namespace srm
             ExplorationMaps maps;
             PlanningContext planning;
             std::unique_ptr<PlannerBackend> backend;
+            /** Tried in turn when the backend offers no candidate, and to plan when it fails: the grid with the
+                planning clearance (unless the backend measures on it already), then with the execution clearance. */
+            std::vector<std::unique_ptr<PlannerBackend>> fallbacks;
             std::unique_ptr<FrontierDetector> detector;
             GoalBook book;
             ExplorationResult result;
@@ -162,6 +166,7 @@ namespace srm
               , planning(maps.grid(), maps.field(), planRadius, execRadius,
                         static_cast<std::uint_fast32_t>(options.seed * 7919u + 13u))
               , backend(createPlannerBackend(plannerName, planning, maps.roadMap(), backendOptions(options)))
+              , fallbacks(makeFallbacks(*backend, planning))
               , detector(createFrontierDetector(options.frontierMethod, options.frontier))
               , book(w.geometry(), options.blacklistRadius)
               , follower(options.robot, w, planning, start, result.trajectory, result.metrics.collisions)
@@ -176,6 +181,16 @@ namespace srm
                 m.reachableFreeArea = static_cast<double>(maps.reachableCount()) * w.geometry().cellArea();
                 started = Clock::now();
                 scan();
+            }
+
+            static std::vector<std::unique_ptr<PlannerBackend>> makeFallbacks(const PlannerBackend &primary,
+                                                                             PlanningContext &context)
+            {
+                std::vector<std::unique_ptr<PlannerBackend>> out;
+                if (primary.name() != "grid")
+                    out.push_back(std::make_unique<GridBackend>(context));
+                out.push_back(std::make_unique<GridBackend>(context, GridBackend::Clearance::Execution));
+                return out;
             }
 
             static BackendOptions backendOptions(const ExplorationOptions &o)
@@ -306,21 +321,35 @@ namespace srm
                 filter.minInformation = minimumGain();
                 planners::DecisionContext context;
                 context.robot = position();
+                // The backend's candidates; when it offers none (the road map cut off from every frontier, a
+                // robot boxed in by walls seen since), each fallback's in turn.
+                PlannerBackend *source = backend.get();
+                std::size_t level = 0;  // 0: the backend, k: fallbacks[k - 1]
                 context.candidates =
                     frontierCandidates(frontiers, *backend, position(), false, filter, book, maps.semantic(), g);
                 if (context.candidates.empty() && backend->hasRelaxedDistances())
                     context.candidates =
                         frontierCandidates(frontiers, *backend, position(), true, filter, book, maps.semantic(), g);
+                while (context.candidates.empty() && level < fallbacks.size())
+                {
+                    source = fallbacks[level++].get();
+                    context.candidates =
+                        frontierCandidates(frontiers, *source, position(), false, filter, book, maps.semantic(), g);
+                }
                 result.metrics.clustersBlocked = book.blockedClusters();
                 rec.candidates = context.candidates.size();
+                rec.candidatesFrom = source->name();
                 if (context.candidates.empty())
                 {
                     computeTime += seconds(t0);
-                    finish(true, "explored");
+                    finishWithoutCandidates();
                     return false;
                 }
-                context.distanceBetween = backend->distanceBetween();
+                if (level > 0)
+                    ++result.metrics.fallbackDecisions;
+                context.distanceBetween = source->distanceBetween();
                 std::map<std::size_t, std::optional<std::vector<Position>>> planned;
+                std::map<std::size_t, std::string> plannedBy;
                 double planningTime = 0.0, optimizationTime = 0.0;
                 auto planFor = [&](const planners::TargetCandidate &c) -> const std::optional<std::vector<Position>> &
                 {
@@ -328,10 +357,27 @@ namespace srm
                     if (it != planned.end())
                         return it->second;
                     const auto tp = Clock::now();
-                    auto p = backend->plan(position(), c);
+                    // A goal the run's planner led to in vain is planned by the recovery fallback (the last).
+                    const GoalBook::Entry *known = book.find(c.position);
+                    const bool recover = known && known->recovering && level < fallbacks.size();
+                    PlannerBackend *planner = recover ? fallbacks.back().get() : source;
+                    if (recover)
+                        planner->computeDistances(position(), false);
+                    auto p = planner->plan(position(), c);
+                    std::string by = planner->name();
+                    // When it fails, the later fallbacks plan to the same goal.
+                    for (std::size_t k = recover ? fallbacks.size() : level; !p && k < fallbacks.size(); ++k)
+                    {
+                        fallbacks[k]->computeDistances(position(), false);
+                        p = fallbacks[k]->plan(position(), c);
+                        by = fallbacks[k]->name();
+                        if (p)
+                            ++result.metrics.fallbackPlans;
+                    }
                     planningTime += seconds(tp);
                     if (p && optimize)
                         optimizePath(*p, optimizationTime);
+                    plannedBy[c.cluster] = p ? by : std::string();
                     return planned.emplace(c.cluster, std::move(p)).first->second;
                 };
                 if (optimize)
@@ -348,6 +394,7 @@ namespace srm
                 rec.reason = decision.reason;
                 rec.goal = target.position;
                 const auto &p = planFor(target);
+                rec.plannedBy = plannedBy[target.cluster];
                 rec.decisionTime = seconds(tc) - planningTime - optimizationTime;
                 rec.planningTime = planningTime;
                 rec.optimizationTime = optimizationTime;
@@ -355,12 +402,9 @@ namespace srm
                 ++goal.attempts;
                 if (!p || p->size() < 2)
                 {
-                    // A road-map query that fails has deleted the blocked edges it met: the next decision sees G as it
-                    // is now, and the goal may be reachable another way. Blacklist after maxAttempts failures (a
-                    // sampling planner can fail within its budget where a path exists), at once when the planner is
-                    // exact (its failure means unreachable).
-                    if (goal.attempts >= options.maxAttempts || backend->failureIsFinal())
-                        book.blacklist(goal);
+                    // Every planner of the chain failed, and it ends with the grid at the execution clearance, an
+                    // exact planner: the goal is unreachable on the map as known now.
+                    book.blacklist(goal);
                     result.metrics.blacklisted = book.blacklistedCount();
                     ++result.metrics.planningFailures;
                     follower.stop();
@@ -451,28 +495,68 @@ namespace srm
                 countClustersLeft();
             }
 
-            /** The clusters of the last detection, and those a grid search from the robot reaches over the cells where
-                it fits with the execution clearance, Unknown cells counted as free. */
-            void countClustersLeft()
+            /** No backend offers a candidate: "explored" when every cluster left is unreachable, unobservable or low
+                in information (countClustersLeft()), "stuck" otherwise. */
+            void finishWithoutCandidates()
+            {
+                std::map<std::string, std::size_t> left = classifyClustersLeft();
+                const std::size_t open = left["blacklisted"] + left["no_goal"];
+                finish(open == 0, open == 0 ? "explored" : "stuck");
+            }
+
+            /** Why each cluster of the last detection is left. Reachable: a grid search from the robot over the cells
+                where it fits with the execution clearance, Unknown cells counted as free, reaches one of its cells. */
+            std::map<std::string, std::size_t> classifyClustersLeft() const
             {
                 const OccupancyGrid &grid = maps.grid();
                 const GridGeometry &g = grid.geometry();
+                std::map<std::string, std::size_t> left;
+                const auto cell = g.worldToCell(position());
+                std::optional<GridSearch> search;
+                if (cell)
+                {
+                    search.emplace(g);
+                    search->run({g.linear(*cell)}, [&](const Index &c) {
+                        return grid.state(c) != CellState::Occupied && maps.field().distance(c) >= execRadius;
+                    });
+                }
+                const GainRays rays = gainRays();
+                for (const FrontierCluster &cluster : frontiers.clusters)
+                {
+                    std::vector<Position> reachable;
+                    for (const Index &c : cluster.cells)
+                        if (search && std::isfinite(search->distance(g.linear(c))))
+                            reachable.push_back(g.cellCenter(c));
+                    std::string why;
+                    if (reachable.empty())
+                        why = "unreachable";
+                    else if (book.mostlyBlocked(cluster.cells))
+                        why = "unobservable";
+                    else if (std::any_of(reachable.begin(), reachable.end(),
+                                         [&](const Position &p) { return book.isBlacklisted(p); }))
+                        why = "blacklisted";
+                    else
+                    {
+                        double best = 0.0;
+                        const std::size_t stride = std::max<std::size_t>(1, reachable.size() / 8);
+                        for (std::size_t k = 0; k < reachable.size(); k += stride)
+                            best = std::max(best, grid.informationGain(reachable[k], rays));
+                        why = best < minimumGain() ? "low_information" : "no_goal";
+                    }
+                    ++left[why];
+                }
+                return left;
+            }
+
+            /** The clusters of the last detection, those the robot could reach, and why they are left. */
+            void countClustersLeft()
+            {
                 auto &m = result.metrics;
                 m.clustersLeft = frontiers.clusters.size();
-                m.reachableClustersLeft = 0;
-                const auto cell = g.worldToCell(position());
-                if (!cell || frontiers.clusters.empty())
-                    return;
-                GridSearch search(g);
-                search.run({g.linear(*cell)}, [&](const Index &c)
-                           { return grid.state(c) != CellState::Occupied && maps.field().distance(c) >= execRadius; });
-                for (const FrontierCluster &cluster : frontiers.clusters)
-                    for (const Index &c : cluster.cells)
-                        if (std::isfinite(search.distance(g.linear(c))))
-                        {
-                            ++m.reachableClustersLeft;
-                            break;
-                        }
+                m.clustersLeftByReason = classifyClustersLeft();
+                m.reachableClustersLeft = m.clustersLeft - (m.clustersLeftByReason.count("unreachable")
+                                                                ? m.clustersLeftByReason.at("unreachable")
+                                                                : 0);
             }
 
             bool step()
@@ -505,8 +589,17 @@ namespace srm
                     GoalBook::Entry &g = book.entry(goal);
                     if (!g.blacklisted && g.attempts >= options.maxAttempts)
                     {
-                        book.blacklist(g);
-                        result.metrics.blacklisted = book.blacklistedCount();
+                        if (!g.recovering)
+                        {
+                            // Tried as often as allowed with the run's planner: the recovery fallback next.
+                            g.recovering = true;
+                            g.attempts = 0;
+                        }
+                        else
+                        {
+                            book.blacklist(g);
+                            result.metrics.blacklisted = book.blacklistedCount();
+                        }
                     }
                 }
                 if (noProgress >= options.stuckDecisions)

@@ -64,6 +64,7 @@ namespace srm
                 throw InvalidArgument("ExplorationOptions.cemSamples must be >= 2, got " + std::to_string(cemSamples));
             requirePositive(optimizationTime, "ExplorationOptions.optimizationTime [s]");
             requireNonNegative(lambda, "ExplorationOptions.lambda [1/m]");
+            requireNonNegative(decisionLambda, "ExplorationOptions.decisionLambda [1/m]");
             requireNonNegative(blacklistRadius, "ExplorationOptions.blacklistRadius [m]");
             if (maxAttempts < 1)
                 throw InvalidArgument("ExplorationOptions.maxAttempts must be >= 1, got 0");

@@ -90,6 +90,11 @@ namespace srm
             o["clusters_blocked"] = m.clustersBlocked;
             o["clusters_left"] = m.clustersLeft;
             o["reachable_clusters_left"] = m.reachableClustersLeft;
+            o["clusters_left_by_reason"] = nlohmann::ordered_json::object();
+            for (const auto &[reason, n] : m.clustersLeftByReason)
+                o["clusters_left_by_reason"][reason] = n;
+            o["fallback_decisions"] = m.fallbackDecisions;
+            o["fallback_plans"] = m.fallbackPlans;
             o["scans"] = m.scans;
             o["road_map_vertices"] = m.roadMapVertices;
             if (oracleLength)
@@ -141,7 +146,7 @@ namespace srm
         {
             std::ostringstream o;
             o << "mission_time_s,robot_x_m,robot_y_m,goal_x_m,goal_y_m,clusters,candidates,planned,planned_length_m,"
-                 "detection_time_s,decision_time_s,planning_time_s,optimization_time_s,reason\n";
+                 "detection_time_s,decision_time_s,planning_time_s,optimization_time_s,candidates_from,planned_by,reason\n";
             for (const auto &d : result.decisions)
             {
                 std::string reason = d.reason;
@@ -150,7 +155,8 @@ namespace srm
                   << csvNumber(d.goal.x()) << ',' << csvNumber(d.goal.y()) << ',' << d.clusters << ',' << d.candidates
                   << ',' << (d.planned ? 1 : 0) << ',' << csvNumber(d.plannedLength) << ','
                   << csvNumber(d.detectionTime) << ',' << csvNumber(d.decisionTime) << ','
-                  << csvNumber(d.planningTime) << ',' << csvNumber(d.optimizationTime) << ',' << reason << '\n';
+                  << csvNumber(d.planningTime) << ',' << csvNumber(d.optimizationTime) << ',' << d.candidatesFrom << ','
+                  << d.plannedBy << ',' << reason << '\n';
             }
             writeFileAtomically(path, o.str());
         }

@@ -32,8 +32,16 @@ namespace srm
             for (Entry &e : entries_)
                 if ((e.position - p).norm() <= radius_)
                     return e;
-            entries_.push_back(Entry{p, 0, false});
+            entries_.push_back(Entry{p, 0, false, false});
             return entries_.back();
+        }
+
+        const GoalBook::Entry *GoalBook::find(const Position &p) const
+        {
+            for (const Entry &e : entries_)
+                if ((e.position - p).norm() <= radius_)
+                    return &e;
+            return nullptr;
         }
 
         void GoalBook::blacklist(Entry &e)

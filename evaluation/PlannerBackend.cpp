@@ -87,13 +87,14 @@ namespace srm
 
         // ---- GridBackend -----------------------------------------------------------------------------------------
 
-        GridBackend::GridBackend(PlanningContext &context) : context_(&context)
+        GridBackend::GridBackend(PlanningContext &context, Clearance clearance)
+          : context_(&context), clearance_(clearance)
         {
         }
 
         std::string GridBackend::name() const
         {
-            return "grid";
+            return clearance_ == Clearance::Planning ? "grid" : "grid-recovery";
         }
 
         bool GridBackend::computeDistances(const Position &robot, bool /*relaxed*/)
@@ -109,7 +110,8 @@ namespace srm
             // neighbour with the planning clearance, and nothing would be reached.
             from_ = robot;
             offset_ = 0.0;
-            if (!context_->fitsForPlanning(robot))
+            const bool planning = clearance_ == Clearance::Planning;
+            if (planning && !context_->fitsForPlanning(robot))
                 if (const auto escape = context_->escapePoint(robot))
                 {
                     from_ = *escape;
@@ -119,7 +121,7 @@ namespace srm
             searched_ = startCell.has_value();
             if (!searched_)
                 return true;
-            const double radius = context_->planRadius();
+            const double radius = planning ? context_->planRadius() : context_->execRadius();
             search_->run({g.linear(*startCell)}, [&](const Index &c)
                          { return grid.state(c) == CellState::Free && field.distance(c) >= radius; });
             return true;
@@ -179,8 +181,11 @@ namespace srm
                 cells.push_back(robot);  // the escape motion first
             for (const std::size_t c : search_->pathTo(g.linear(*gc)))
                 cells.push_back(g.cellCenter(g.fromLinear(c)));
-            cells[from_ != robot ? 1 : 0] = from_;  // the exact start instead of its cell centre
-            return context_->shortcut(cells);
+            // The exact start before its cell's centre: the search's steps join cell centres, and a first motion
+            // from elsewhere in the start cell may clip a corner cell the search never entered (the shortcut drops
+            // the centre when the direct motion is valid).
+            cells.insert(cells.begin() + (from_ != robot ? 1 : 0), from_);
+            return context_->shortcut(cells, clearance_ == Clearance::Planning);
         }
 
         bool GridBackend::failureIsFinal() const

@@ -112,13 +112,15 @@ namespace srm
             return std::nullopt;
         }
 
-        std::vector<Position> PlanningContext::shortcut(const std::vector<Position> &points) const
+        std::vector<Position> PlanningContext::shortcut(const std::vector<Position> &points, bool planning) const
         {
             if (points.size() <= 2)
                 return points;
             std::vector<Position> out{points.front()};
             std::size_t i = 0;
-            if (!fitsForPlanning(points.front()))
+            const auto &setup = planning ? planSetup_ : execSetup_;
+            const ob::ScopedState<> first = planners::toState(setup->getStateSpace(), points.front());
+            if (!setup->getSpaceInformation()->isValid(first.get()))
             {
                 out.push_back(points[1]);
                 i = 1;
@@ -126,7 +128,7 @@ namespace srm
             while (i + 1 < points.size())
             {
                 std::size_t j = i + 1;
-                while (j + 1 < points.size() && motionAllowed(points[i], points[j + 1], true))
+                while (j + 1 < points.size() && motionAllowed(points[i], points[j + 1], planning))
                     ++j;
                 out.push_back(points[j]);
                 i = j;

@@ -133,24 +133,55 @@ namespace srm
                 std::set<int> rooms;
                 for (const auto &[id, i] : roomTarget)
                     rooms.insert(id);
-                const bool sameRooms = std::set<int>(order_.begin(), order_.end()) == rooms;
-                if (order_.empty() || !sameRooms || rooms.count(order_.front()) == 0)
+                const auto between = context.distanceBetween ? context.distanceBetween : straightLine;
+                auto target = [&](int room) -> const TargetCandidate & { return c[roomTarget.at(room)]; };
+                if (order_.empty() || rooms.count(order_.front()) == 0)
                 {
-                    // Node 0 is the robot, node k >= 1 the target of the k-th room.
+                    // No order yet, or the room being visited is finished: a new TSP path over the rooms. Node 0 is
+                    // the robot, node k >= 1 the target of the k-th room.
                     std::vector<int> ids(rooms.begin(), rooms.end());
-                    const auto between = context.distanceBetween ? context.distanceBetween : straightLine;
                     auto d = [&](std::size_t a, std::size_t b) -> double
                     {
                         if (a == b)
                             return 0.0;
                         if (a == 0 || b == 0)
-                            return c[roomTarget.at(ids[std::max(a, b) - 1])].distance;
-                        return between(c[roomTarget.at(ids[a - 1])], c[roomTarget.at(ids[b - 1])]);
+                            return target(ids[std::max(a, b) - 1]).distance;
+                        return between(target(ids[a - 1]), target(ids[b - 1]));
                     };
                     const auto order = tspOrder(ids.size() + 1, d);
                     order_.clear();
                     for (std::size_t k = 1; k < order.size(); ++k)
                         order_.push_back(ids[order[k] - 1]);
+                }
+                else
+                {
+                    // The room being visited keeps its place at the head: rooms finished meanwhile leave the order,
+                    // rooms that appeared are inserted where they lengthen the tour least (not after the head).
+                    std::vector<int> kept;
+                    for (const int id : order_)
+                        if (rooms.count(id) != 0)
+                            kept.push_back(id);
+                    for (const int id : rooms)
+                    {
+                        if (std::find(kept.begin(), kept.end(), id) != kept.end())
+                            continue;
+                        std::size_t at = kept.size();
+                        double cheapest = std::numeric_limits<double>::infinity();
+                        for (std::size_t k = 1; k <= kept.size(); ++k)
+                        {
+                            double added = between(target(kept[k - 1]), target(id));
+                            if (k < kept.size())
+                                added += between(target(id), target(kept[k])) -
+                                         between(target(kept[k - 1]), target(kept[k]));
+                            if (added < cheapest)
+                            {
+                                cheapest = added;
+                                at = k;
+                            }
+                        }
+                        kept.insert(kept.begin() + static_cast<std::ptrdiff_t>(at), id);
+                    }
+                    order_ = std::move(kept);
                 }
                 const std::size_t best = roomTarget.at(order_.front());
                 return {best, "room " + std::to_string(order_.front()) + " (first of " + std::to_string(order_.size()) +

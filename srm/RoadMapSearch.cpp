@@ -6,6 +6,8 @@
 
 #include "srm/RoadMap.h"
 
+#include <functional>
+#include <queue>
 #include <tuple>
 
 #include <boost/graph/dijkstra_shortest_paths.hpp>
@@ -242,6 +244,55 @@ namespace srm
                 distance[v] = std::numeric_limits<double>::infinity();
         if (predecessors != nullptr)
             *predecessors = std::move(predecessor);
+        return distance;
+    }
+
+    std::vector<double> RoadMap::distancesFrom(const std::vector<std::pair<std::size_t, double>> &sources,
+                                               double uncheckedFactor) const
+    {
+        const Impl &m = impl();
+        for (const auto &[v, d] : sources)
+        {
+            m.checkVertex(v);
+            if (!(d >= 0.0) || !std::isfinite(d))
+                throw InvalidArgument("RoadMap::distancesFrom: the offset of source " + std::to_string(v) +
+                                      " must be finite and >= 0, got " + numberString(d));
+        }
+        if (!(uncheckedFactor >= 1.0))
+            throw InvalidArgument("RoadMap::distancesFrom: uncheckedFactor must be >= 1 (or infinity), got " +
+                                  numberString(uncheckedFactor));
+        const bool validOnly = std::isinf(uncheckedFactor);
+        const Graph &graph = m.graph;
+        std::vector<double> distance(m.size(), std::numeric_limits<double>::infinity());
+        using Item = std::pair<double, std::size_t>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+        for (const auto &[v, d] : sources)
+            if (d < distance[v])
+            {
+                distance[v] = d;
+                open.emplace(d, v);
+            }
+        const UsableEdge usable{&graph, validOnly};
+        while (!open.empty())
+        {
+            const auto [d, u] = open.top();
+            open.pop();
+            if (d > distance[u])
+                continue;
+            for (const auto &e : boost::make_iterator_range(boost::out_edges(u, graph)))
+            {
+                if (!usable(e))
+                    continue;
+                const RoadMapEdge &a = graph[e];
+                const double w = a.validity == EdgeValidity::Unchecked && !validOnly ? a.cost * uncheckedFactor : a.cost;
+                const std::size_t v = boost::target(e, graph);
+                if (d + w < distance[v])
+                {
+                    distance[v] = d + w;
+                    open.emplace(distance[v], v);
+                }
+            }
+        }
         return distance;
     }
 }  // namespace srm

@@ -109,6 +109,7 @@ namespace
         bool quiet{false};
         bool noOracle{false};
         double lambda{0.2};
+        double decisionLambda{1.0};
     };
 
     /** The world of --map: an embedded map by name (rendered at --resolution, with its label layer and start), or
@@ -170,6 +171,7 @@ namespace
         e.seed = seed;
         e.missionTimeLimit = o.timeLimit;
         e.lambda = o.lambda;
+        e.decisionLambda = o.decisionLambda;
         e.start = parseStart(o.start);
         e.countComputeTime = !o.noCompute;
         if (o.noOptimize)
@@ -457,8 +459,11 @@ namespace
             ->check(CLI::Range(0, 200))
             ->capture_default_str();
         cmd->add_option("--scale", o.scale, "Pixels per cell of the pictures")->check(CLI::Range(1, 8))->capture_default_str();
-        cmd->add_option("--lambda", o.lambda,
-                        "lambda of the path reward I exp(-lambda l) (CEM and the srm strategy's Case 2) [1/m]")
+        cmd->add_option("--lambda", o.lambda, "lambda of the path reward I exp(-lambda l) CEM maximises [1/m]")
+            ->check(CLI::Range(0.0, 100.0))
+            ->capture_default_str();
+        cmd->add_option("--decision-lambda", o.decisionLambda,
+                        "lambda of the srm strategy's Case 2 decision I(P_opt) exp(-lambda l(P_opt)) [1/m]")
             ->check(CLI::Range(0.0, 100.0))
             ->capture_default_str();
         cmd->add_flag("--no-optimize", o.noOptimize, "Do not refine paths with CEM (srm refines them by default)");

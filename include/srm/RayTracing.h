@@ -57,8 +57,11 @@ namespace srm
         Unlike Bresenham's line, which picks one cell per column or row and so can step diagonally past a
         cell the segment does cross, this traversal visits every cell whose interior the segment passes
         through, which is what ray casting into an occupancy grid and collision checking need (a one-cell
-        wall is never jumped over). When the segment passes exactly through a cell corner, the cell on the x
-        side is visited before the y step, so one of the two cells touching the corner is always visited.
+        wall is never jumped over). When the segment passes through a cell corner (to within 1e-9
+        of a cell), both cells beside the corner are visited, the x side first, each with tEnter == tExit, before
+        the diagonal cell: which side a corner crossing takes would otherwise depend on rounding, and a part of a
+        segment could visit a cell the whole segment does not (a motion checker would then find the first half of a
+        valid motion invalid). A corner next to the segment's end cell is stepped as usual.
 
         The segment is first clipped to the grid; parts outside the grid are not visited.
 
@@ -99,7 +102,21 @@ namespace srm
             if (last)
                 break;
             tEnter = tExit;
-            if (tMaxX <= tMaxY)
+            if (stepX != 0 && stepY != 0 && std::abs(tMaxX - tMaxY) <= 1e-9 * std::min(tDeltaX, tDeltaY) &&
+                !(x + stepX == endX && y == endY) && !(x == endX && y + stepY == endY))
+            {
+                // Through the corner: both side cells (those inside the grid), then the diagonal one.
+                const Index xSide(x + stepX, y), ySide(x, y + stepY);
+                if (xSide.x() >= 0 && xSide.x() < g.width && !action(xSide, tExit, tExit))
+                    return false;
+                if (ySide.y() >= 0 && ySide.y() < g.height && !action(ySide, tExit, tExit))
+                    return false;
+                x += stepX;
+                y += stepY;
+                tMaxX += tDeltaX;
+                tMaxY += tDeltaY;
+            }
+            else if (tMaxX <= tMaxY)
             {
                 x += stepX;
                 tMaxX += tDeltaX;

@@ -326,6 +326,11 @@ namespace srm
             \throw InvalidArgument when \a source is not a vertex or \a uncheckedFactor is below 1. */
         std::vector<double> distancesFrom(std::size_t source, std::vector<std::size_t> *predecessors = nullptr,
                                           double uncheckedFactor = 1.0) const;
+        /** \brief Multi-source Dijkstra, as distancesFrom(source): every vertex's least (offset of a source + cost from
+            it), \a sources given as (vertex, offset >= 0). \throw InvalidArgument for a source that is no vertex, an
+            offset that is negative or not finite, or \a uncheckedFactor below 1. */
+        std::vector<double> distancesFrom(const std::vector<std::pair<std::size_t, double>> &sources,
+                                          double uncheckedFactor = 1.0) const;
 
         /** \brief Beyond the paper: when lazy validation in findPath() deletes an edge whose two ends are then no longer
             connected (G is a tree under Alg. 1, so every deletion splits it), join the two parts again by the

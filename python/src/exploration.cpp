@@ -229,7 +229,7 @@ namespace srm::python
                                  double growthMargin, const std::string &labeller, double misclassificationRate,
                                  double planningTime, unsigned int plannerIterations, unsigned int cemIterations,
                                  unsigned int cemSamples, double optimizationTime, double lambda,
-                                 double blacklistRadius, unsigned int maxAttempts, unsigned int stuckDecisions,
+                                 double decisionLambda, double blacklistRadius, unsigned int maxAttempts, unsigned int stuckDecisions,
                                  double missionTimeLimit, unsigned int maxDecisions, bool countComputeTime,
                                  const py::object &start) {
                          ExplorationOptions o;
@@ -253,6 +253,7 @@ namespace srm::python
                          o.cemSamples = cemSamples;
                          o.optimizationTime = optimizationTime;
                          o.lambda = lambda;
+                         o.decisionLambda = decisionLambda;
                          o.blacklistRadius = blacklistRadius;
                          o.maxAttempts = maxAttempts;
                          o.stuckDecisions = stuckDecisions;
@@ -270,7 +271,7 @@ namespace srm::python
                      "misclassification_rate"_a = d.misclassificationRate, "planning_time"_a = d.planningTime,
                      "planner_iterations"_a = d.plannerIterations, "cem_iterations"_a = d.cemIterations,
                      "cem_samples"_a = d.cemSamples, "optimization_time"_a = d.optimizationTime,
-                     "lambda_"_a = d.lambda, "blacklist_radius"_a = d.blacklistRadius,
+                     "lambda_"_a = d.lambda, "decision_lambda"_a = d.decisionLambda, "blacklist_radius"_a = d.blacklistRadius,
                      "max_attempts"_a = d.maxAttempts, "stuck_decisions"_a = d.stuckDecisions,
                      "mission_time_limit"_a = d.missionTimeLimit, "max_decisions"_a = d.maxDecisions,
                      "count_compute_time"_a = d.countComputeTime, "start"_a = py::none())
@@ -303,7 +304,9 @@ namespace srm::python
                 .def_readwrite("cem_iterations", &ExplorationOptions::cemIterations, ">= 1.")
                 .def_readwrite("cem_samples", &ExplorationOptions::cemSamples, ">= 2.")
                 .def_readwrite("optimization_time", &ExplorationOptions::optimizationTime, "Cap [s], > 0.")
-                .def_readwrite("lambda_", &ExplorationOptions::lambda, "lambda of the path reward [1/m], >= 0.")
+                .def_readwrite("lambda_", &ExplorationOptions::lambda, "lambda of the path reward CEM maximises [1/m], >= 0.")
+                .def_readwrite("decision_lambda", &ExplorationOptions::decisionLambda,
+                               "lambda of the srm strategy's Case 2 decision [1/m], >= 0.")
                 .def_readwrite("blacklist_radius", &ExplorationOptions::blacklistRadius, "[m], >= 0.")
                 .def_readwrite("max_attempts", &ExplorationOptions::maxAttempts, ">= 1.")
                 .def_readwrite("stuck_decisions", &ExplorationOptions::stuckDecisions, ">= 1.")
@@ -358,6 +361,13 @@ namespace srm::python
                               "Frontier clusters of the last detection when the run ended.")
                 .def_readonly("reachable_clusters_left", &ExplorationMetrics::reachableClustersLeft,
                               "Of clusters_left, those the robot could reach (unknown counted as free).")
+                .def_readonly("clusters_left_by_reason", &ExplorationMetrics::clustersLeftByReason,
+                              "The clusters left by why: 'unreachable', 'unobservable', 'low_information', "
+                              "'blacklisted', 'no_goal'.")
+                .def_readonly("fallback_decisions", &ExplorationMetrics::fallbackDecisions,
+                              "Decisions whose candidates came from a fallback (the grid) when the planner offered none.")
+                .def_readonly("fallback_plans", &ExplorationMetrics::fallbackPlans,
+                              "Paths a fallback planned after the run's planner failed.")
                 .def_readonly("scans", &ExplorationMetrics::scans)
                 .def_readonly("road_map_vertices", &ExplorationMetrics::roadMapVertices)
                 .def_readonly("finished", &ExplorationMetrics::finished)
@@ -373,7 +383,8 @@ namespace srm::python
                               "final_entropy", "explored_area", "reachable_free_area", "decisions", "replans",
                               "replans_blocked", "replans_explored", "replans_new_room", "blacklisted",
                               "planning_failures", "collisions", "edges_invalidated", "clusters_blocked", "clusters_left",
-                              "reachable_clusters_left", "scans",
+                              "reachable_clusters_left", "clusters_left_by_reason", "fallback_decisions",
+                              "fallback_plans", "scans",
                               "road_map_vertices", "finished", "stop_reason"})
                             out[name] = self.attr(name);
                         return out;

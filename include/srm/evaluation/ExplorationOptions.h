@@ -94,8 +94,13 @@ namespace srm
             unsigned int cemSamples{32};
             /** \brief Wall-clock cap of one path optimization [s], > 0. */
             double optimizationTime{0.5};
-            /** \brief lambda of the path reward and of the SRM strategy [1/m], >= 0. */
+            /** \brief lambda of the path reward I exp(-lambda l) the CEM optimizer maximises [1/m], >= 0 (the paper's
+                0.2). */
             double lambda{0.2};
+            /** \brief lambda of the SRM strategy's Case 2 decision, I(P_opt) exp(-lambda l(P_opt)) [1/m], >= 0
+                (SrmStrategyOptions::lambda). Apart from the optimizer's: at 0.2 a far corridor goal with much
+                information beats a near one (a kilobit is worth 5 m), and the robot drives back and forth. */
+            double decisionLambda{1.0};
             /** \brief A goal within this distance of a blacklisted goal is no candidate [m], >= 0. */
             double blacklistRadius{0.5};
             /** \brief A goal chosen this many times without the map growing by minClusterSize cells while going there

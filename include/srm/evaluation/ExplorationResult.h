@@ -6,6 +6,7 @@
 #define SRM_EVALUATION_EXPLORATION_RESULT_H
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,11 @@ namespace srm
             std::size_t candidates{0}; ///< candidates offered to the strategy
             std::size_t clusters{0};   ///< frontier clusters detected
             std::string reason;        ///< the strategy's reason
+            /** \brief The backend whose goals the candidates were (PlannerBackend::name(): the run's planner, or a
+                fallback, "grid" or "grid-recovery", when it offered none). */
+            std::string candidatesFrom;
+            /** \brief The backend that planned the path (a fallback when the first failed); empty without a path. */
+            std::string plannedBy;
             bool planned{false};       ///< a path was found
             double plannedLength{0.0}; ///< [m], after optimization
             double detectionTime{0.0}; ///< frontier detection [s]
@@ -81,10 +87,23 @@ namespace srm
                 could reach (a grid search from the robot over the cells where it fits with the execution clearance,
                 Unknown cells counted as free): a run that ends "explored" with reachable clusters left ended too early. */
             std::size_t clustersLeft{0}, reachableClustersLeft{0};
+            /** \brief The clusters left, by why they were left: "unreachable" (no path even through Unknown cells),
+                "unobservable" (the robot went there and scanned, and they stayed: given up), "low_information" (a
+                scan at any of their cells would bring less than the minimum gain), "blacklisted" (every planner and
+                fallback failed to reach their goal), "no_goal" (none of the above, yet no backend offered a goal). A
+                run ends "explored" only when every cluster left is unreachable, unobservable or low in information;
+                "stuck" when others are left. */
+            std::map<std::string, std::size_t> clustersLeftByReason;
+            /** \brief Decisions whose candidates came from a fallback backend, and paths a fallback planned after the
+                run's planner failed. */
+            std::size_t fallbackDecisions{0}, fallbackPlans{0};
             std::size_t scans{0};
             std::size_t roadMapVertices{0};
             bool finished{false};       ///< no reachable frontier cluster of the minimum size remains
-            std::string stopReason;     ///< "explored", "time_limit", "decision_limit" or "stuck"
+            /** \brief "explored" (no candidate left from any backend, and no reachable cluster left that was not
+                given up as unobservable or low in information), "stuck" (no candidate left, yet reachable clusters;
+                or no progress over ExplorationOptions::stuckDecisions decisions), "time_limit" or "decision_limit". */
+            std::string stopReason;
         };
 
         /** \brief Everything a run records. */
@@ -99,6 +118,7 @@ namespace srm
         /** \brief Write metrics as JSON (keys: path_length_m, mission_time_s, travel_time_s, compute_time_s,
             mapping_time_s, wall_time_s, coverage, final_entropy_bits, explored_area_m2, reachable_free_area_m2,
             decisions, replans, blacklisted, planning_failures, collisions, clusters_left, reachable_clusters_left,
+            clusters_left_by_reason, fallback_decisions, fallback_plans,
             scans, road_map_vertices, finished,
             stop_reason, strategy, planner, labeller, optimize, map, seed, oracle_path_length_m (when \a oracleLength
             is given), and per-decision timing summaries). Atomic (temporary file, then rename).

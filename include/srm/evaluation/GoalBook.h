@@ -28,6 +28,10 @@ namespace srm
                 Position position{0.0, 0.0};
                 unsigned int attempts{0};
                 bool blacklisted{false};
+                /** \brief The goal was chosen maxAttempts times without the map growing while the run's planner led
+                    there: it is planned by the recovery fallback (the grid at the execution clearance) from now on,
+                    and blacklisted when that fails as often. */
+                bool recovering{false};
             };
 
             /** \param geometry the grid the frontier cells live in; \param blacklistRadius [m], >= 0. */
@@ -37,6 +41,8 @@ namespace srm
             bool isBlacklisted(const Position &p) const;
             /** \brief The entry of the goal at \a p (the first one within the radius; a new one when none is). */
             Entry &entry(const Position &p);
+            /** \brief The entry of the goal at \a p, or nullptr when there is none (nothing is added). */
+            const Entry *find(const Position &p) const;
             /** \brief Blacklist \a e (counted once). */
             void blacklist(Entry &e);
             const std::vector<Entry> &entries() const

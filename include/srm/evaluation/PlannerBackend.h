@@ -108,11 +108,21 @@ namespace srm
             Free cells with the planning clearance; a cluster's goal is its reachable cell nearest to the robot whose
             scan promises the minimum information (of about 8 tried, nearest first). Plans are the grid's shortest
             path, shortcut by line of sight (the navfn-like planner of explore_lite's stack); exact, so a failure is
-            final. */
+            final.
+
+            With Clearance::Execution (the loop's recovery, when no goal is found with the planning clearance) the
+            search and the shortcut use the execution clearance: the robot still fits, without the margin kept
+            against range noise; it is named "grid-recovery". */
         class GridBackend : public PlannerBackend
         {
         public:
-            explicit GridBackend(PlanningContext &context);
+            /** \brief The clearance the search and the plans keep. */
+            enum class Clearance
+            {
+                Planning,
+                Execution
+            };
+            explicit GridBackend(PlanningContext &context, Clearance clearance = Clearance::Planning);
             std::string name() const override;
             bool computeDistances(const Position &robot, bool relaxed) override;
             GoalChoice goalFor(const FrontierCluster &cluster, const GoalFilter &filter) override;
@@ -127,6 +137,7 @@ namespace srm
             PlanningContext *context_;
 
         private:
+            Clearance clearance_;
             std::optional<GridSearch> search_;
             bool searched_{false};
             Position robot_{0.0, 0.0};
@@ -157,8 +168,9 @@ namespace srm
             (planners::SRM::useRoadMap()) and follows its changes, nothing is copied per query. prepare() settles the
             edges the map now decides (settleKnownEdges()); distances are Dijkstra on G from the vertices a valid motion from the robot
             reaches, over Valid edges first and, when that offers nothing, Unchecked edges at twice their length;
-            a cluster's goal is, of the 12 vertices seeing it nearest to its cells, the one nearest to the robot on
-            G whose scan promises at least half the best of them (and the minimum). G must outlive the backend. */
+            a cluster's goal is its frontier cell nearest to the robot (joined to G as the planner joins a query state:
+            through one of its 2 k nearest vertices a valid motion reaches, or straight from the robot) whose scan
+            promises the minimum information, as on the grid. G must outlive the backend. */
         class RoadMapBackend : public PlannerBackend
         {
         public:
@@ -189,7 +201,6 @@ namespace srm
             Position robot_{0.0, 0.0};
             double uncheckedFactor_;
             std::vector<double> vertexDistance_;
-            std::map<std::size_t, double> gainCache_;                 // per vertex, for this decision
             std::map<std::size_t, std::vector<double>> fromVertex_;   // distances on G from a candidate's vertex
         };
 

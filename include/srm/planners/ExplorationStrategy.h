@@ -28,7 +28,8 @@ namespace srm
             std::size_t cluster{0};
             /** \brief Goal position of the robot [m] (a place where it fits, from which the cluster is seen). */
             Position position{0.0, 0.0};
-            /** \brief Road-map vertex at the goal, when the goal is one. */
+            /** \brief The road-map vertex through which the goal is reached (the goal joins it by a straight motion),
+                when the goal is measured on the road map. */
             std::optional<std::size_t> vertex;
             /** \brief Path distance from the robot to the goal [m] (on the road map or the grid, as the loop
                 computes it), finite. */
@@ -196,8 +197,10 @@ namespace srm
             minimises travel: a TSP path over one target per room (the room's nearest candidate), starting at the
             robot, by nearest neighbour and 2-opt (tspOrder()), with the robot-to-room distances the candidates'
             path distances and the room-to-room distances DecisionContext::distanceBetween. The order is kept
-            between decisions and recomputed only when the room being visited has no frontier left or a room
-            appears or disappears; the target is the current room's nearest candidate.
+            between decisions and solved again only when the room being visited has no frontier left (the paper's
+            rule); meanwhile rooms finished elsewhere leave it and new rooms are inserted where they lengthen the tour
+            least, behind the current one. A new room does not abort the path being followed (replanOnNewRoom() is
+            false). The target is the current room's nearest candidate.
             Case 2, otherwise (only connections, unlabelled places or room slivers have frontiers): the candidate
             maximising
             I(P_opt) exp(-lambda l(P_opt)) among the optimizedCandidates best by information exp(-lambda distance)
@@ -212,10 +215,6 @@ namespace srm
             std::string name() const override
             {
                 return "srm";
-            }
-            bool replanOnNewRoom() const override
-            {
-                return true;
             }
             void reset() override;
             bool defaultOptimize() const override

@@ -159,3 +159,30 @@ TEST(RayTracing, DiagonalThroughCornerVisitsASideCell)
     EXPECT_TRUE(std::find(cells.begin(), cells.end(), std::make_pair(1, 0)) != cells.end() ||
                 std::find(cells.begin(), cells.end(), std::make_pair(0, 1)) != cells.end());
 }
+
+TEST(RayTracing, ThroughACornerBothSideCellsAreVisited)
+{
+    const auto g = grid(4, 4, 1.0);
+    const auto cells = traverse(g, Position(0.5, 0.5), Position(2.5, 2.5));
+    const std::vector<std::pair<int, int>> expected{{0, 0}, {1, 0}, {0, 1}, {1, 1}, {2, 1}, {1, 2}, {2, 2}};
+    EXPECT_EQ(cells, expected);
+}
+
+TEST(RayTracing, APartOfASegmentVisitsNoCellTheWholeSegmentDoesNot)
+{
+    // A 45-degree segment through cell corners (found in an exploration: a motion checker accepted the segment and
+    // refused its first 0.25 m), and parts of it starting and ending at points along it, which rounding puts a hair
+    // off the diagonal: each part's cells are among the whole segment's.
+    const auto g = grid(80, 80, 0.05);
+    const Position a(3.113214973, 3.663214973), b(2.825, 3.375);
+    const auto whole = traverse(g, a, b);
+    for (int k = 1; k <= 40; ++k)
+        for (int j = 0; j < k; ++j)
+        {
+            const Position from = a + (b - a) * (j / 40.0);
+            const Position to = a + (b - a) * (k / 40.0);
+            for (const auto &c : traverse(g, from, to))
+                ASSERT_TRUE(std::find(whole.begin(), whole.end(), c) != whole.end())
+                    << "part " << j << ".." << k << " visits (" << c.first << ", " << c.second << ")";
+        }
+}

@@ -5,6 +5,7 @@
 // The exploration loop's planner backends (PlannerBackend.h): the factory, and for each backend its distances, goals
 // and paths on a small known map, checked against independent computations.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -202,11 +203,18 @@ TEST(RoadMapBackend, DistancesAreDijkstraOnTheRoadMapFromTheVerticesTheRobotReac
     const auto &d = backend.vertexDistances();
     ASSERT_EQ(d.size(), rm.vertexCount());
     // Independent: sources are the first 5 (query connections) of the 6 nearest vertices that a free motion from
-    // the robot reaches; a vertex's distance is the least straight offset to a source plus the path length on G.
+    // the robot reaches, and every vertex within 3 m that one reaches; a vertex's distance is the least straight
+    // offset to a source plus the path length on G.
     std::vector<std::size_t> sources;
-    for (const std::size_t s : rm.nearestK(kRobot, 6))
+    const auto nearest = rm.nearestK(kRobot, 6);
+    for (const std::size_t s : nearest)
         if (sources.size() < 5 && map.context.motionAllowed(kRobot, rm.vertex(s).position, true))
             sources.push_back(s);
+    for (std::size_t v = 0; v < rm.vertexCount(); ++v)
+        if (std::find(nearest.begin(), nearest.end(), v) == nearest.end() &&
+            (rm.vertex(v).position - kRobot).norm() <= 3.0 &&
+            map.context.motionAllowed(kRobot, rm.vertex(v).position, true))
+            sources.push_back(v);
     ASSERT_FALSE(sources.empty());
     for (std::size_t v = 0; v < rm.vertexCount(); ++v)
     {
@@ -217,21 +225,49 @@ TEST(RoadMapBackend, DistancesAreDijkstraOnTheRoadMapFromTheVerticesTheRobotReac
         EXPECT_NEAR(d[v], best, 1e-9) << v;
     }
 
-    // Goal: a vertex that sees the cluster; the nearest on G among those promising enough.
-    FrontierCluster cluster = column(map.grid.geometry(), 70, 20, 40);
-    cluster.vertices = {4, 5, 6};
+    // Goal: the cluster's cell nearest by way of G, a cell joining its 10 nearest vertices (2 x query connections)
+    // by a free motion, as the planner joins a query state, or the robot directly.
+    const GridGeometry &g = map.grid.geometry();
+    const FrontierCluster cluster = column(g, 70, 20, 40);
+    double expected = std::numeric_limits<double>::infinity();
+    Position expectedCell(0.0, 0.0);
+    for (const Index &cell : cluster.cells)
+    {
+        const Position p = g.cellCenter(cell);
+        if (!map.context.fitsForPlanning(p))
+            continue;
+        double via = map.context.motionAllowed(kRobot, p, true) ? (p - kRobot).norm()
+                                                                 : std::numeric_limits<double>::infinity();
+        for (const std::size_t v : rm.nearestK(p, 10))
+            if (map.context.motionAllowed(rm.vertex(v).position, p, true))
+                via = std::min(via, d[v] + (rm.vertex(v).position - p).norm());
+        if (via < expected)
+        {
+            expected = via;
+            expectedCell = p;
+        }
+    }
+    ASSERT_TRUE(std::isfinite(expected));
     const GoalChoice choice = backend.goalFor(cluster, everything());
     ASSERT_TRUE(choice.goal);
-    ASSERT_TRUE(choice.goal->vertex);
-    EXPECT_EQ(*choice.goal->vertex, 4u);
-    EXPECT_DOUBLE_EQ(choice.goal->distance, d[4]);
-    EXPECT_EQ(choice.goal->position, rm.vertex(4).position);
+    EXPECT_NEAR(choice.goal->distance, expected, 1e-9);
+    EXPECT_EQ(choice.goal->position, expectedCell);
+    ASSERT_TRUE(choice.goal->vertex);  // reached through a vertex: the robot does not see the cell
+    // Too little information, or everything blacklisted: no goal.
+    EXPECT_FALSE(backend.goalFor(cluster, everything(5.0)).goal);
+    GoalFilter none = everything();
+    none.blacklisted = [](const Position &) { return true; };
+    EXPECT_FALSE(backend.goalFor(cluster, none).goal);
 
     // The strategy's distances between candidates are distances on G.
+    // The strategy's distances between candidates are distances on G between the vertices they are reached
+    // through, plus the straight joins.
     planners::TargetCandidate a, b;
     a.vertex = 0;
+    a.position = rm.vertex(0).position + Position(0.0, 0.1);
     b.vertex = 6;
-    EXPECT_NEAR(backend.distanceBetween()(a, b), 3.0, 1e-9);
+    b.position = rm.vertex(6).position;
+    EXPECT_NEAR(backend.distanceBetween()(a, b), 3.1, 1e-9);
 }
 
 TEST(RoadMapBackend, PlansAValidPathOnTheRoadMapAndKeepsWhatItLearnt)

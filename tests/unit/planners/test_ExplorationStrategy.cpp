@@ -128,7 +128,7 @@ TEST(ExplorationStrategyAll, CreateStrategyByName)
         const auto s = sp::createStrategy(name);
         ASSERT_NE(s, nullptr);
         EXPECT_EQ(s->name(), name);
-        EXPECT_EQ(s->replanOnNewRoom(), name == "srm") << name;
+        EXPECT_FALSE(s->replanOnNewRoom()) << name;  // srm: a new room does not abort a path
         EXPECT_EQ(s->defaultOptimize(), name == "srm") << name;
         if (name == "srm" || name == "combined")
         {

@@ -1,5 +1,5 @@
 // Unit tests of srm::planners::SrmStrategy (ExplorationStrategy.h): Case 1 (rooms in TSP order, kept between
-// decisions, recomputed when the current room is done or the set of rooms changes), the switch to Case 2 and its
+// decisions, solved again when the current room is done, new rooms inserted), the switch to Case 2 and its
 // optimized-path reward.
 
 #include <gtest/gtest.h>
@@ -166,25 +166,35 @@ TEST(ExplorationStrategySrm, Case1RecomputesWhenCurrentRoomHasNoCandidateLeft)
     EXPECT_EQ(s.roomOrder(), (std::vector<int>{3, 1}));
 }
 
-TEST(ExplorationStrategySrm, Case1RecomputesWhenANewRoomAppears)
+TEST(ExplorationStrategySrm, Case1KeepsTheCurrentRoomWhenANewRoomAppears)
 {
+    // The paper re-orders when a room is finished: a new room is inserted where it lengthens the tour least,
+    // behind the room being visited (before the fix, the whole order was solved again and the robot left B for A).
     sp::SrmStrategy s;
     Rooms rooms;
     DecisionContext ctx = contextOf(roomCandidates(1.0, 1.1, 2.0));
     ctx.distanceBetween = std::ref(rooms);
     s.decide(ctx);
     ASSERT_EQ(s.roomOrder(), (std::vector<int>{2, 1, 3}));
-    // Distances changed a bit (kept order: B first, see above) ...
+    // The distances changed (solved again, the order would start with A: A,B,C = 0.98 + 0.2 + 1 < B,A,C = 1.3 +
+    // 0.2 + 1), and room 4 appears, 10 from every room: cheapest at the end (10, against 19.8 after B and 19 after A).
     ctx.candidates = roomCandidates(0.98, 1.3, 2.1);
-    ASSERT_EQ(regionOf(ctx, s.decide(ctx)), 2);
-    // ... then room 4 appears far away: the order is recomputed over the current distances and starts with A.
     ctx.candidates.push_back(candidate(6, 10.0, 5.0, 10, room(4), Position(5.0, 5.0)));
     const auto d = s.decide(ctx);
-    EXPECT_EQ(regionOf(ctx, d), 1) << d.reason;
-    EXPECT_EQ(s.roomOrder(), (std::vector<int>{1, 2, 3, 4}));
+    EXPECT_EQ(regionOf(ctx, d), 2) << d.reason;
+    EXPECT_EQ(s.roomOrder(), (std::vector<int>{2, 1, 3, 4}));
+
+    // Another new room, 5, between B and A (0.1 from A, 0.15 from B): inserted there (0.15 + 0.1 - 0.2 = 0.05).
+    rooms.between[{1, 5}] = 0.1;
+    rooms.between[{2, 5}] = 0.15;
+    rooms.between[{3, 5}] = 10.0;
+    rooms.between[{4, 5}] = 10.0;
+    ctx.candidates.push_back(candidate(7, 1.2, 5.0, 10, room(5), Position(0.0, 0.03)));
+    EXPECT_EQ(regionOf(ctx, s.decide(ctx)), 2);
+    EXPECT_EQ(s.roomOrder(), (std::vector<int>{2, 5, 1, 3, 4}));
 }
 
-TEST(ExplorationStrategySrm, Case1RecomputesWhenAnotherRoomDisappears)
+TEST(ExplorationStrategySrm, Case1DropsARoomFinishedElsewhereWithoutReordering)
 {
     sp::SrmStrategy s;
     Rooms rooms;
@@ -192,14 +202,14 @@ TEST(ExplorationStrategySrm, Case1RecomputesWhenAnotherRoomDisappears)
     ctx.distanceBetween = std::ref(rooms);
     s.decide(ctx);
     ASSERT_EQ(s.roomOrder(), (std::vector<int>{2, 1, 3}));
-    // Room C (not the current one) lost its frontiers while the distances changed: the header documents a
-    // recomputation when a room disappears; over {A, B}: A,B = 0.98 + 0.2 < B,A = 1.3 + 0.2.
+    // Room C (not the current one) lost its frontiers while the distances changed: it leaves the order, B stays
+    // first (solved again over {A, B}, A would be: A,B = 0.98 + 0.2 < B,A = 1.3 + 0.2).
     auto c = roomCandidates(0.98, 1.3, 2.1);
     c.pop_back();
     ctx.candidates = c;
     const auto d = s.decide(ctx);
-    EXPECT_EQ(regionOf(ctx, d), 1) << d.reason;
-    EXPECT_EQ(s.roomOrder(), (std::vector<int>{1, 2}));
+    EXPECT_EQ(regionOf(ctx, d), 2) << d.reason;
+    EXPECT_EQ(s.roomOrder(), (std::vector<int>{2, 1}));
 }
 
 // ---------------------------------------------------------------------------------------------------------------

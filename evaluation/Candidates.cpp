@@ -4,6 +4,12 @@
 
 #include "srm/evaluation/Candidates.h"
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "srm/GridSearch.h"
+
 namespace srm
 {
     namespace evaluation
@@ -38,6 +44,53 @@ namespace srm
                 out.push_back(c);
             }
             return out;
+        }
+
+        std::map<std::string, std::size_t> clustersLeftByReason(const FrontierResult &frontiers,
+                                                                const OccupancyGrid &grid, const DistanceField &field,
+                                                                const Position &robot, double radius,
+                                                                const GoalBook &book, const GainRays &rays,
+                                                                double minInformation)
+        {
+            const GridGeometry &g = grid.geometry();
+            std::map<std::string, std::size_t> left;
+            std::optional<GridSearch> search;
+            if (const auto cell = g.worldToCell(robot))
+            {
+                search.emplace(g);
+                search->run({g.linear(*cell)}, [&](const Index &c)
+                            { return grid.state(c) != CellState::Occupied && field.distance(c) >= radius; });
+            }
+            for (const FrontierCluster &cluster : frontiers.clusters)
+            {
+                std::vector<Position> reached;
+                for (const Index &c : cluster.cells)
+                    if (search && std::isfinite(search->distance(g.linear(c))))
+                        reached.push_back(g.cellCenter(c));
+                std::string why;
+                if (reached.empty())
+                    why = "unreachable";
+                else if (book.mostlyBlocked(cluster.cells))
+                    why = "unobservable";
+                else if (std::any_of(reached.begin(), reached.end(),
+                                     [&](const Position &p) { return book.isBlacklisted(p); }))
+                    why = "blacklisted";
+                else
+                {
+                    double best = 0.0;
+                    const std::size_t stride = std::max<std::size_t>(1, reached.size() / 8);
+                    for (std::size_t k = 0; k < reached.size(); k += stride)
+                        best = std::max(best, grid.informationGain(reached[k], rays));
+                    why = best < minInformation ? "low_information" : "no_goal";
+                }
+                ++left[why];
+            }
+            return left;
+        }
+
+        bool nothingLeftToExplore(const std::map<std::string, std::size_t> &reasons)
+        {
+            return reasons.count("blacklisted") == 0 && reasons.count("no_goal") == 0;
         }
     }  // namespace evaluation
 }  // namespace srm

@@ -348,13 +348,23 @@ namespace srm
                 if (level > 0)
                     ++result.metrics.fallbackDecisions;
                 context.distanceBetween = source->distanceBetween();
-                std::map<std::size_t, std::optional<std::vector<Position>>> planned;
+                std::map<std::size_t, std::optional<std::vector<Position>>> raw, planned;
                 std::map<std::size_t, std::string> plannedBy;
-                double planningTime = 0.0, optimizationTime = 0.0;
-                auto planFor = [&](const planners::TargetCandidate &c) -> const std::optional<std::vector<Position>> &
+                std::vector<bool> searched(fallbacks.size(), false);  // fallbacks[k] has computed its distances
+                for (std::size_t k = 0; k < level; ++k)
+                    searched[k] = true;
+                auto ensureDistances = [&](std::size_t k)
                 {
-                    auto it = planned.find(c.cluster);
-                    if (it != planned.end())
+                    if (!searched[k])
+                        fallbacks[k]->computeDistances(position(), false);
+                    searched[k] = true;
+                };
+                double planningTime = 0.0, optimizationTime = 0.0;
+                // The path to a candidate as planned (before optimization), once per cluster and decision.
+                auto rawPlanFor = [&](const planners::TargetCandidate &c) -> const std::optional<std::vector<Position>> &
+                {
+                    auto it = raw.find(c.cluster);
+                    if (it != raw.end())
                         return it->second;
                     const auto tp = Clock::now();
                     // A goal the run's planner led to in vain is planned by the recovery fallback (the last).
@@ -362,22 +372,30 @@ namespace srm
                     const bool recover = known && known->recovering && level < fallbacks.size();
                     PlannerBackend *planner = recover ? fallbacks.back().get() : source;
                     if (recover)
-                        planner->computeDistances(position(), false);
+                        ensureDistances(fallbacks.size() - 1);
                     auto p = planner->plan(position(), c);
                     std::string by = planner->name();
                     // When it fails, the later fallbacks plan to the same goal.
                     for (std::size_t k = recover ? fallbacks.size() : level; !p && k < fallbacks.size(); ++k)
                     {
-                        fallbacks[k]->computeDistances(position(), false);
+                        ensureDistances(k);
                         p = fallbacks[k]->plan(position(), c);
                         by = fallbacks[k]->name();
                         if (p)
                             ++result.metrics.fallbackPlans;
                     }
                     planningTime += seconds(tp);
+                    plannedBy[c.cluster] = p ? by : std::string();
+                    return raw.emplace(c.cluster, std::move(p)).first->second;
+                };
+                auto planFor = [&](const planners::TargetCandidate &c) -> const std::optional<std::vector<Position>> &
+                {
+                    auto it = planned.find(c.cluster);
+                    if (it != planned.end())
+                        return it->second;
+                    std::optional<std::vector<Position>> p = rawPlanFor(c);
                     if (p && optimize)
                         optimizePath(*p, optimizationTime);
-                    plannedBy[c.cluster] = p ? by : std::string();
                     return planned.emplace(c.cluster, std::move(p)).first->second;
                 };
                 if (optimize)
@@ -496,56 +514,17 @@ namespace srm
             }
 
             /** No backend offers a candidate: "explored" when every cluster left is unreachable, unobservable or low
-                in information (countClustersLeft()), "stuck" otherwise. */
+                in information (nothingLeftToExplore()), "stuck" otherwise. */
             void finishWithoutCandidates()
             {
-                std::map<std::string, std::size_t> left = classifyClustersLeft();
-                const std::size_t open = left["blacklisted"] + left["no_goal"];
-                finish(open == 0, open == 0 ? "explored" : "stuck");
+                const bool done = nothingLeftToExplore(classifyClustersLeft());
+                finish(done, done ? "explored" : "stuck");
             }
 
-            /** Why each cluster of the last detection is left. Reachable: a grid search from the robot over the cells
-                where it fits with the execution clearance, Unknown cells counted as free, reaches one of its cells. */
             std::map<std::string, std::size_t> classifyClustersLeft() const
             {
-                const OccupancyGrid &grid = maps.grid();
-                const GridGeometry &g = grid.geometry();
-                std::map<std::string, std::size_t> left;
-                const auto cell = g.worldToCell(position());
-                std::optional<GridSearch> search;
-                if (cell)
-                {
-                    search.emplace(g);
-                    search->run({g.linear(*cell)}, [&](const Index &c) {
-                        return grid.state(c) != CellState::Occupied && maps.field().distance(c) >= execRadius;
-                    });
-                }
-                const GainRays rays = gainRays();
-                for (const FrontierCluster &cluster : frontiers.clusters)
-                {
-                    std::vector<Position> reachable;
-                    for (const Index &c : cluster.cells)
-                        if (search && std::isfinite(search->distance(g.linear(c))))
-                            reachable.push_back(g.cellCenter(c));
-                    std::string why;
-                    if (reachable.empty())
-                        why = "unreachable";
-                    else if (book.mostlyBlocked(cluster.cells))
-                        why = "unobservable";
-                    else if (std::any_of(reachable.begin(), reachable.end(),
-                                         [&](const Position &p) { return book.isBlacklisted(p); }))
-                        why = "blacklisted";
-                    else
-                    {
-                        double best = 0.0;
-                        const std::size_t stride = std::max<std::size_t>(1, reachable.size() / 8);
-                        for (std::size_t k = 0; k < reachable.size(); k += stride)
-                            best = std::max(best, grid.informationGain(reachable[k], rays));
-                        why = best < minimumGain() ? "low_information" : "no_goal";
-                    }
-                    ++left[why];
-                }
-                return left;
+                return clustersLeftByReason(frontiers, maps.grid(), maps.field(), position(), execRadius, book,
+                                            gainRays(), minimumGain());
             }
 
             /** The clusters of the last detection, those the robot could reach, and why they are left. */

@@ -21,6 +21,9 @@ namespace srm
     {
         namespace
         {
+            /** Largest gap between the points shortcut() tries to join [m]. */
+            constexpr double kShortcutSpacing = 0.1;
+
             /** A sampler of the plane whose generator is seeded (OMPL's default samplers take seeds from the
                 process-wide sequence, so two runs in one process would differ). */
             class SeededRealVectorSampler : public ob::RealVectorStateSampler
@@ -112,15 +115,31 @@ namespace srm
             return std::nullopt;
         }
 
-        std::vector<Position> PlanningContext::shortcut(const std::vector<Position> &points, bool planning) const
+        std::vector<Position> PlanningContext::shortcut(const std::vector<Position> &sparse, bool planning) const
         {
-            if (points.size() <= 2)
-                return points;
+            if (sparse.size() <= 2)
+                return sparse;
+            const auto &setup = planning ? planSetup_ : execSetup_;
+            const ob::ScopedState<> first = planners::toState(setup->getStateSpace(), sparse.front());
+            // A first motion that leaves an invalid place (the escape) is kept as it is.
+            const bool escape = !setup->getSpaceInformation()->isValid(first.get());
+            // Then points at most kShortcutSpacing apart along the path: from a waypoint, line of sight usually
+            // reaches a point along the next segment though not its far end, and with the waypoints alone a road-map
+            // or RRT* path keeps the detour through each vertex (a grid path's points are a cell apart already).
+            std::vector<Position> points{sparse.front()};
+            for (std::size_t k = 1; k < sparse.size(); ++k)
+            {
+                const Position &a = sparse[k - 1], &b = sparse[k];
+                const int pieces = escape && k == 1
+                                       ? 1
+                                       : std::max(1, static_cast<int>(std::ceil((b - a).norm() / kShortcutSpacing)));
+                for (int j = 1; j < pieces; ++j)
+                    points.push_back(a + (b - a) * (static_cast<double>(j) / pieces));
+                points.push_back(b);
+            }
             std::vector<Position> out{points.front()};
             std::size_t i = 0;
-            const auto &setup = planning ? planSetup_ : execSetup_;
-            const ob::ScopedState<> first = planners::toState(setup->getStateSpace(), points.front());
-            if (!setup->getSpaceInformation()->isValid(first.get()))
+            if (escape)
             {
                 out.push_back(points[1]);
                 i = 1;

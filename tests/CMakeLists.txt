@@ -87,6 +87,9 @@ target_link_libraries(test_ExplorationWriters PRIVATE nlohmann_json::nlohmann_js
 srm_add_integration_test(test_RoadMapOnTour integration/test_RoadMapOnTour.cpp srm_evaluation srm_planners)
 srm_add_integration_test(test_FrontierOnTour integration/test_FrontierOnTour.cpp srm_evaluation)
 srm_add_integration_test(test_Exploration integration/test_Exploration.cpp srm_evaluation)
+srm_add_integration_test(test_ExplorationPairings integration/test_ExplorationPairings.cpp srm_evaluation)
+target_compile_definitions(test_ExplorationPairings PRIVATE
+    SRM_SHARED_MAPS_DIR="${PROJECT_SOURCE_DIR}/../shared/maps/real")
 
 # command-line program: exit codes and output
 add_test(NAME cli_maps COMMAND srm_cli maps)

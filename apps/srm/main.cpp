@@ -28,6 +28,7 @@
 #include "srm/Types.h"
 #include "srm/Image.h"
 #include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/TiledMaps.h"
 #include "srm/evaluation/Exploration.h"
 #include "srm/evaluation/MapSpec.h"
 #include "srm/evaluation/Oracle.h"
@@ -123,13 +124,20 @@ namespace
             const ev::RenderedMap r = ev::renderEmbeddedMap(o.map, o.resolution);
             return ev::World(r.map, r.labels, o.map, r.start);
         }
+        if (ev::isTiledMapName(o.map))
+        {
+            if (!o.labels.empty())
+                throw srm::InvalidArgument("--labels: the tiled map '" + o.map + "' has its own label layer");
+            const ev::RenderedMap r = ev::renderTiledMap(o.map, o.resolution);
+            return ev::World(r.map, r.labels, o.map, r.start);
+        }
         if (o.map.size() < 5 || (o.map.substr(o.map.size() - 5) != ".yaml" && o.map.substr(o.map.size() - 4) != ".yml"))
         {
             std::string known;
             for (const auto &n : ev::embeddedMapNames())
                 known += (known.empty() ? "" : ", ") + n;
             throw srm::InvalidArgument("--map: '" + o.map + "' is neither an embedded map (" + known +
-                                       ") nor a map_server .yaml file");
+                                       "), a tiling of one (tiled:MAP:CxR) nor a map_server .yaml file");
         }
         return ev::World::load(o.map, o.labels);
     }
@@ -422,8 +430,9 @@ namespace
     void addExploreOptions(CLI::App *cmd, ExploreOptions &o, bool compare)
     {
         cmd->add_option("--map", o.map,
-                        "An embedded test map (map1..map4) or a ROS map_server YAML (unknown cells of a map without a "
-                        "label layer count as obstacles)")
+                        "An embedded test map (map1..map4), a tiling of one joined by corridors (tiled:MAP:CxR, e.g. "
+                        "tiled:map3:2x2) or a ROS map_server YAML (unknown cells of a map without a label layer count "
+                        "as obstacles)")
             ->capture_default_str();
         cmd->add_option("--labels", o.labels, "Ground-truth label layer YAML for a map_server map (srm maps --export)");
         cmd->add_option("--resolution", o.resolution, "Resolution the embedded maps are rendered at [m/cell]")

@@ -5,7 +5,13 @@
 #ifndef SRM_EVALUATION_CANDIDATES_H
 #define SRM_EVALUATION_CANDIDATES_H
 
+#include <cstddef>
+#include <map>
+#include <string>
 #include <vector>
+
+#include "srm/DistanceField.h"
+#include "srm/OccupancyGrid.h"
 
 #include "srm/FrontierDetector.h"
 #include "srm/SemanticMap.h"
@@ -28,6 +34,22 @@ namespace srm
                                                                   bool relaxed, const GoalFilter &filter,
                                                                   GoalBook &book, const SemanticMap &semantic,
                                                                   const GridGeometry &geometry);
+
+        /** \brief Why each frontier cluster of \a frontiers is left when no backend offers a candidate, counted by
+            reason: "unreachable" (no cell of it reached by a grid search from \a robot over the cells that are not
+            Occupied, Unknown counted as free, where the robot fits with \a radius by \a field), "unobservable"
+            (given up in \a book: scanned from its goal, it stayed), "blacklisted" (a reached cell lies within a
+            blacklisted goal's radius), "low_information" (a scan at any of up to 8 reached cells, spread over the
+            cluster, would bring less than \a minInformation bits with \a rays), "no_goal" (none of these). */
+        std::map<std::string, std::size_t> clustersLeftByReason(const FrontierResult &frontiers,
+                                                                const OccupancyGrid &grid, const DistanceField &field,
+                                                                const Position &robot, double radius,
+                                                                const GoalBook &book, const GainRays &rays,
+                                                                double minInformation);
+
+        /** \brief A run without candidates has explored its world when no cluster is left "blacklisted" or
+            "no_goal" (clustersLeftByReason()): what is left cannot be reached, observed or is not worth a scan. */
+        bool nothingLeftToExplore(const std::map<std::string, std::size_t> &reasons);
     }  // namespace evaluation
 }  // namespace srm
 

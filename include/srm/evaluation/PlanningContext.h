@@ -73,9 +73,9 @@ namespace srm
             bool motionAllowed(const Position &a, const Position &b, bool planning = false) const;
             /** \brief The nearest place within 1 m of \a from, valid for planning, that motionAllowed() reaches. */
             std::optional<Position> escapePoint(const Position &from) const;
-            /** \brief Line-of-sight shortcutting, deterministic: from each kept point, as far along the path as a
-                valid motion (planning clearance, or the execution one when \a planning is false) reaches; a first
-                motion that leaves an invalid place is kept as it is. */
+            /** \brief Line-of-sight shortcutting, deterministic: the path is first cut into pieces of at most 0.1 m;
+                from each kept point, as far along the path as a valid motion (planning clearance, or the execution
+                one when \a planning is false) reaches; a first motion that leaves an invalid place is kept as it is. */
             std::vector<Position> shortcut(const std::vector<Position> &points, bool planning = true) const;
 
             /** \brief Solve the query \a from -> \a goal in planSetup() with the planner \a allocate returns

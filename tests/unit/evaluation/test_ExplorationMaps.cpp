@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+
 #include <ompl/util/RandomNumbers.h>
 
 #include "ExplorationTestMaps.h"
@@ -100,4 +103,70 @@ TEST(Candidates, OneCandidatePerClusterThatIsNotGivenUp)
     here.clusters.push_back(c);
     EXPECT_TRUE(frontierCandidates(here, backend, kStart, false, filter, book, semantic, g).empty());
     EXPECT_EQ(book.blockedClusters(), 2u);
+}
+
+namespace
+{
+    /** The room with a door, its right part (x >= 2.3 m) unknown, and one frontier cluster: the known free cells
+        next to it, x = 2.25 m. */
+    struct HalfKnown
+    {
+        explicit HalfKnown(bool door = true) : truth(srm::test::roomWithDoor(door))
+        {
+            for (int y = 1; y < 59; ++y)
+                for (int x = 46; x < 79; ++x)
+                    truth.data[truth.geometry.linear(Index(x, y))] = -1;
+            grid = OccupancyGrid::fromMap(truth);
+            field.compute([this](const Index &c) { return grid.state(c) == CellState::Occupied; });
+            FrontierCluster c;
+            for (int y = 5; y < 55; ++y)
+                c.cells.push_back(Index(45, y));
+            c.centroid = truth.geometry.cellCenter(Index(45, 30));
+            frontiers.clusters.push_back(c);
+        }
+
+        std::map<std::string, std::size_t> reasons(const GoalBook &book, double minInformation = 10.0) const
+        {
+            GainRays rays;
+            rays.beams = 90;
+            rays.maxRange = 4.0;
+            return clustersLeftByReason(frontiers, grid, field, kStart, 0.12, book, rays, minInformation);
+        }
+
+        MapFile truth;
+        OccupancyGrid grid{truth.geometry};
+        DistanceField field{truth.geometry, 1.0};
+        FrontierResult frontiers;
+    };
+
+    using Reasons = std::map<std::string, std::size_t>;
+}  // namespace
+
+TEST(Candidates, ClustersLeftSayWhyAndABlacklistedOneIsNotExplored)
+{
+    HalfKnown m;
+    GoalBook book(m.grid.geometry(), 0.5);
+    // Reachable through the door, much unknown behind it, nothing given up: the run is not done.
+    EXPECT_EQ(m.reasons(book), (Reasons{{"no_goal", 1}}));
+    EXPECT_FALSE(nothingLeftToExplore(m.reasons(book)));
+
+    // Its goal blacklisted (every planner failed): still not explored (bug C: a run whose candidates were all
+    // blacklisted used to end "explored"; it ends "stuck").
+    GoalBook blacklisted(m.grid.geometry(), 0.5);
+    blacklisted.blacklist(blacklisted.entry(m.grid.geometry().cellCenter(Index(45, 30))));
+    EXPECT_EQ(m.reasons(blacklisted), (Reasons{{"blacklisted", 1}}));
+    EXPECT_FALSE(nothingLeftToExplore(m.reasons(blacklisted)));
+
+    // Scanned from its goal in vain (given up), or too little to gain: explored.
+    GoalBook blocked(m.grid.geometry(), 0.5);
+    blocked.block(m.frontiers.clusters[0].cells);
+    EXPECT_EQ(m.reasons(blocked), (Reasons{{"unobservable", 1}}));
+    EXPECT_TRUE(nothingLeftToExplore(m.reasons(blocked)));
+    EXPECT_EQ(m.reasons(book, 1e9), (Reasons{{"low_information", 1}}));
+    EXPECT_TRUE(nothingLeftToExplore(m.reasons(book, 1e9)));
+
+    // Behind a closed wall: unreachable, explored.
+    HalfKnown closed(false);
+    EXPECT_EQ(closed.reasons(book), (Reasons{{"unreachable", 1}}));
+    EXPECT_TRUE(nothingLeftToExplore(closed.reasons(book)));
 }

@@ -25,7 +25,10 @@
 //
 // Output: a table per map, a summary (median time per call over 5 neighbouring samples at the start, middle and end
 // of the tour, and its ratio to the faster baseline, min(wfd, naive)), an optional CSV (--csv, written to FILE.tmp
-// and renamed) and an optional PNG of a snapshot of map3 at 50 % of its tour (--snapshot-png).
+// and renamed), an optional PNG of a snapshot of map3 at 50 % of its tour (--snapshot-png) and an optional dump of
+// every result of the srm* detectors in full (--dump: clusters in order with their cells in order, centroids and
+// vertices, gains, open flags, counters; the counters of the work done on "work" lines), to check that a change of
+// the implementation leaves the output exactly as it was: `diff <(grep -v ^work OLD) <(grep -v ^work NEW)`.
 
 #include <algorithm>
 #include <chrono>
@@ -70,6 +73,7 @@ namespace
         std::vector<std::string> detectors{"srm", "srm-notified", "srm-never", "srm-unpruned", "wfd", "naive"};
         std::string csv;
         std::string snapshotPng;
+        std::string dump;
     };
 
     /** A map argument: an embedded map, a tiling "tiled:<map>:<C>x<R>" (TiledMaps.h) or a map_server YAML. */
@@ -196,6 +200,40 @@ namespace
         return {c(r), c(g), c(b)};
     }
 
+    /** One result, in full, as text lines (for --dump): the counters that describe the work done (cells visited,
+        vertices checked, time) on a line of their own, so that implementations can be compared with and without. */
+    void dumpResult(std::ostream &out, const std::string &map, std::size_t step, const std::string &detector,
+                    const srm::FrontierResult &r, const srm::RoadMap &rm, bool withOpen)
+    {
+        out << "# " << map << ' ' << step << ' ' << detector << ' ' << r.clusters.size() << " clusters\n";
+        for (const auto &c : r.clusters)
+        {
+            out << "cluster " << c.size() << " centroid " << c.centroid.x() << ' ' << c.centroid.y() << "\n cells";
+            for (const auto &i : c.cells)
+                out << ' ' << i.x() << ',' << i.y();
+            out << "\n vertices";
+            for (const std::size_t v : c.vertices)
+                out << ' ' << v;
+            out << '\n';
+        }
+        out << "gains";
+        for (const double gain : r.vertexGain)
+            out << ' ' << gain;
+        out << '\n';
+        if (withOpen)
+        {
+            out << "open ";
+            for (std::size_t v = 0; v < rm.vertexCount(); ++v)
+                out << (rm.vertex(v).open ? '1' : '0');
+            out << '\n';
+        }
+        const auto &st = r.stats;
+        out << "stats closed " << st.verticesClosed << " reopened " << st.verticesReopened << " rechecked "
+            << st.verticesRechecked << " changed " << st.changedCells << " frontierCells " << st.frontierCells
+            << " discarded " << st.clustersDiscarded << '\n';
+        out << "work checked " << st.verticesChecked << " visited " << st.cellsVisited << '\n';
+    }
+
     int writeSnapshotPng(const std::string &path, unsigned long seed)
     {
         const auto rendered = ev::renderEmbeddedMap("map3", resolution);
@@ -268,6 +306,9 @@ int main(int argc, char **argv)
         ->capture_default_str();
     app.add_option("--csv", opt.csv, "One row per detection (written to FILE.tmp, then renamed)");
     app.add_option("--snapshot-png", opt.snapshotPng, "Picture of the detectors' frontiers at one snapshot");
+    app.add_option("--dump", opt.dump,
+                   "Write every result of the srm* detectors (clusters in order, cells, centroids, vertices, gains, "
+                   "open flags, counters) to FILE, to compare implementations with diff");
     try
     {
         app.parse(argc, argv);
@@ -290,6 +331,18 @@ int main(int argc, char **argv)
         csv << "map,step,tour_time_s,vertices,detector,time_ms,cells_visited,frontier_cells,clusters,"
                "vertices_checked,vertices_open,vertices_rechecked,vertices_reopened,vertices_closed,changed_cells,"
                "explored_area_m2\n";
+    }
+
+    std::ofstream dump;
+    if (!opt.dump.empty())
+    {
+        dump.open(opt.dump);
+        if (!dump)
+        {
+            std::fprintf(stderr, "%s: cannot write %s\n", argv[0], opt.dump.c_str());
+            return 1;
+        }
+        dump.precision(17);
     }
 
     std::printf("Frontier detection along the scripted tour (0.05 m, stride %ld scans, seed %lu, default options: "
@@ -373,6 +426,8 @@ int main(int argc, char **argv)
                 for (std::size_t v = 0; v < rm.vertexCount(); ++v)
                     open += var.ownRoadMap && rm.vertex(v).open ? 1 : 0;
                 lastOpen[k] = open;
+                if (dump && var.name.rfind("srm", 0) == 0)
+                    dumpResult(dump, name, s, var.name, r, rm, var.ownRoadMap);
                 if (csv)
                     csv << name << ',' << s << ',' << tourTime << ',' << truth.vertexCount() << ',' << var.name << ','
                         << ms << ',' << r.stats.cellsVisited << ',' << r.cellCount() << ',' << r.clusters.size() << ','

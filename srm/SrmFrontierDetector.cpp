@@ -169,6 +169,7 @@ namespace srm
     void SrmFrontierDetector::reset()
     {
         impl_->tracking = false;
+        impl_->codesValid = false;
         impl_->views.clear();
         impl_->dirtyList.clear();
         impl_->dirtyWords.clear();
@@ -228,7 +229,7 @@ namespace srm
                 m.newHits.clear();
                 const auto start = g.worldToCell(vertex.position);
                 if (start && grid.state(*start) == CellState::Free)
-                    m.castRays(grid, vertex.position, nullptr, nullptr, options_, stats);
+                    m.castRays(grid, vertex.position, nullptr, nullptr, false, options_, stats);
                 m.distinctCells(m.newHits, m.cells);
                 bool seesReported = false;
                 const std::size_t gain = m.evaluate(grid, v, m.cells, options_, stats, seesReported);

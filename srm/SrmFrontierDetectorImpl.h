@@ -31,6 +31,10 @@ namespace srm
         /** \brief Side of the blocks of the frontier-cell map (counts of frontier cells) that the scope test reads
             [cells]. */
         constexpr int frontierBlockSize = 16;
+        /** \brief A bounded re-cast (SrmFrontierDetector::Impl::update()) stops only before a cell the ray crosses
+            over at least this length [m], so that the old hits from there on are told apart by distance, far from
+            rounding. */
+        constexpr double sliver = 1e-3;
         /** \brief Upper bound of the number of rays around a vertex. */
         constexpr double maxRays = 1e7;
     }  // namespace magic
@@ -116,6 +120,13 @@ namespace srm
         std::vector<std::uint32_t> placeInBlock;
         int fBlocksX{0}, fBlocksY{0};
         std::vector<std::uint32_t> newFrontier;
+        // Cell codes for the casts (TrackGrid only, where the changed boxes hold every changed cell): per cell
+        // cellBlocks when it is not Free, cellFrontier when it is a frontier cell, 0 otherwise; kept with the
+        // frontier-cell map, so a ray reads one byte per cell instead of the cell and its neighbours.
+        static constexpr std::uint8_t cellFrontier = 1;
+        static constexpr std::uint8_t cellBlocks = 2;
+        std::vector<std::uint8_t> cellCode;
+        bool codesValid{false};
         // Per call: the frontier blocks of the reported clusters with a new frontier cell (re-check triggers of the
         // skipped vertices), and a cache of the frontier blocks' "has a cell of a reported cluster".
         std::vector<std::uint32_t> fBlockStamp;
@@ -126,11 +137,25 @@ namespace srm
 
         // Scratch of the casts.
         std::vector<Hit> newHits;
-        std::vector<std::uint8_t> rayMark;
+        // Per ray: 0, or its rank in markedRays plus one.
+        std::vector<std::uint32_t> rayMark;
         std::vector<std::uint32_t> markedRays;
-        // Per marked ray: the distance from which it is cast again [m] (0: from the vertex).
+        // Per marked ray: the distance from which it is cast again [m] (0: from the vertex), and the distance
+        // where it leaves the last changed box it meets within its reach [m] (past it, its cells are unchanged).
         std::vector<double> resume;
+        std::vector<double> resumeEnd;
+        // Per marked ray of a bounded re-cast: 1 when it stopped before reaching its end, at distance rayStop [m]
+        // (where it enters the first cell it did not visit again).
+        std::vector<std::uint8_t> rayStopped;
+        std::vector<double> rayStop;
+        // Per marked ray (by rank): the end of its hits in newHits.
+        std::vector<std::uint32_t> rayHitEnd;
+        // Scratch of mergeHits(): the old hits kept past the stops, per rank.
+        std::vector<Hit> beyondHits, sortedBeyond;
+        std::vector<std::size_t> beyondStart;
+        // The blocks the rays of one cast visit (zero between casts), and the words a cast may write.
         std::vector<std::uint64_t> castBits;
+        std::size_t castW0{0}, castW1{0};
         std::vector<std::uint32_t> cells;  // distinct frontier cells of an untracked cast
 
         void setDirections(int n);
@@ -152,8 +177,20 @@ namespace srm
         }
 
         /** OR into \a out the blocks of \a in and their eight neighbours (a row-major bit set; a shift across a
-            row's end sets a bit of the next row's other end, which only adds blocks). */
+            row's end sets a bit of the next row's other end, which only adds blocks); \a in is zero outside the
+            words [castW0, castW1), so only the words around them are read and written. */
         void dilateInto(const std::vector<std::uint64_t> &in, std::vector<std::uint64_t> &out) const;
+
+        /** Set [castW0, castW1) to the words of castBits that the rays from \a p may touch (the blocks of the cells
+            within scopeRadius of p on each axis). */
+        void castWordRange(const GridGeometry &g, const Position &p, const FrontierOptions &options);
+
+        /** Zero castBits again after a cast (it is zero between casts; only [castW0, castW1) was written). */
+        void clearCastBits()
+        {
+            std::fill(castBits.begin() + static_cast<std::ptrdiff_t>(castW0),
+                      castBits.begin() + static_cast<std::ptrdiff_t>(castW1), std::uint64_t{0});
+        }
 
         /** Record that cells in [lo, hi] (inside one block) changed; \a grow: one of them may have turned Free or
             Unknown. */
@@ -270,11 +307,70 @@ namespace srm
             return false;
         }
 
+        /** OccupancyGrid::isFrontier() for the Free cell (\a x, \a y) of linear index \a i on a grid of \a width x
+            \a height cells, with the four neighbours, or the eight when \a eight. */
+        static bool freeCellIsFrontier(const OccupancyGrid &grid, int x, int y, std::size_t i, int width, int height,
+                                       bool eight)
+        {
+            const auto w = static_cast<std::size_t>(width);
+            const auto unknown = [&](std::size_t j) { return grid.state(j) == CellState::Unknown; };
+            const bool right = x + 1 < width, left = x > 0, up = y + 1 < height, down = y > 0;
+            if ((right && unknown(i + 1)) || (left && unknown(i - 1)) || (up && unknown(i + w)) ||
+                (down && unknown(i - w)))
+                return true;
+            if (!eight)
+                return false;
+            return (right && up && unknown(i + w + 1)) || (right && down && unknown(i - w + 1)) ||
+                   (left && up && unknown(i + w - 1)) || (left && down && unknown(i - w - 1));
+        }
+
         /** Cast the rays \a rays (all when null) from \a p, each from resume[k] on when \a rays is given (from the
-            vertex when 0): their frontier cells go to newHits; with \a view, the rays' reach and the blocks they
-            visit (castBits) are recorded. */
+            vertex when 0): their frontier cells go to newHits (rayHitEnd: where each ray's end); with \a view, the
+            rays' reach and the blocks they visit (castBits) are recorded. \a bounded (with \a rays and \a view): a
+            ray stops before the first cell past resumeEnd[k] that its old cast reached (rayStopped, rayStop), its
+            reach then left as it was. The traversal is traverseSegment()'s, with the same arithmetic. */
         void castRays(const OccupancyGrid &grid, const Position &p, const std::vector<std::uint32_t> *rays, View *view,
-                      const FrontierOptions &options, FrontierStats &stats);
+                      bool bounded, const FrontierOptions &options, FrontierStats &stats);
+
+        /** The cell test of a cast read from the grid: cellBlocks when not Free, cellFrontier for a frontier cell,
+            0 for another Free cell. */
+        struct GridCells
+        {
+            const OccupancyGrid &grid;
+            int width, height;
+            bool eight;
+
+            std::uint8_t operator()(int x, int y, std::size_t i) const
+            {
+                if (grid.state(i) != CellState::Free)
+                    return cellBlocks;
+                return freeCellIsFrontier(grid, x, y, i, width, height, eight) ? cellFrontier : 0;
+            }
+        };
+
+        /** The same test read from the cell codes (cellCode), one byte per cell. */
+        struct CodedCells
+        {
+            const std::uint8_t *codes;
+
+            std::uint8_t operator()(int, int, std::size_t i) const
+            {
+                return codes[i];
+            }
+        };
+
+        /** castRays() with the cell test \a cellTest (`std::uint8_t cellTest(int x, int y, std::size_t i)`, a cell
+            code), specialised at compile time: \a Record, \a view is given (reach, castBits); \a Bounded, a bounded
+            re-cast. */
+        template <bool Record, bool Bounded, class Cells>
+        void castRaysWith(const Cells &cellTest, const GridGeometry &g, const Position &p,
+                          const std::vector<std::uint32_t> *rays, View *view, const FrontierOptions &options,
+                          FrontierStats &stats);
+
+        /** After a re-cast of markedRays in \a view: its hits, in the order a cast of each re-cast ray to its end
+            would have left them (the kept old hits, then per re-cast ray its new hits and, \a bounded, its old
+            hits from where it stopped on). */
+        void mergeHits(View &view, bool bounded);
 
         /** The distinct cells of \a hits into \a out. */
         void distinctCells(const std::vector<Hit> &hits, std::vector<std::uint32_t> &out);

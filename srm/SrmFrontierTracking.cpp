@@ -92,17 +92,25 @@ namespace srm
         fStamp = 0;
         frontierFlag.assign(g.cellCount(), 0);
         newFrontier.clear();
+        codesValid = options.reopen == ReopenPolicy::TrackGrid;
+        if (codesValid)
+            cellCode.assign(g.cellCount(), 0);
+        else
+            std::vector<std::uint8_t>().swap(cellCode);
         const int fn = neighbourCount(options.frontierConnectivity);
         for (int y = 0; y < g.height; ++y)
             for (int x = 0; x < g.width; ++x)
             {
                 const Index c(x, y);
                 const std::size_t i = g.linear(c);
-                if (grid.state(i) == CellState::Free && freeCellIsFrontier(grid, g, c, i, fn))
+                const bool free = grid.state(i) == CellState::Free;
+                if (free && freeCellIsFrontier(grid, g, c, i, fn))
                 {
                     frontierFlag[i] = 1;
                     addFrontierCell(frontierBlockOf(x, y), i);
                 }
+                if (codesValid)
+                    cellCode[i] = static_cast<std::uint8_t>((free ? 0 : cellBlocks) | frontierFlag[i]);
             }
     }
 
@@ -123,8 +131,10 @@ namespace srm
                     ++stats.cellsVisited;
                     const Index c(x, y);
                     const std::size_t i = g.linear(c);
-                    const std::uint8_t f =
-                        grid.state(i) == CellState::Free && freeCellIsFrontier(grid, g, c, i, fn) ? 1 : 0;
+                    const bool free = grid.state(i) == CellState::Free;
+                    const std::uint8_t f = free && freeCellIsFrontier(grid, g, c, i, fn) ? 1 : 0;
+                    if (codesValid)
+                        cellCode[i] = static_cast<std::uint8_t>((free ? 0 : cellBlocks) | f);
                     if (f == frontierFlag[i])
                         continue;
                     frontierFlag[i] = f;

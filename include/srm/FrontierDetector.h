@@ -211,42 +211,46 @@ namespace srm
         that p can see through Free cells is crossed by a ray (checked by the tests on a free grid).
 
         @par Pruning, kept views and re-opening
-        With pruning and ReopenPolicy::TrackGrid or Notified, the detector keeps, for each vertex it cast, its view:
-        per ray the distance at which it leaves the last cell it visited (the stopping cell included, its reach), the
-        frontier cells each ray passes (with the distance where it leaves them), their distinct set, and a watch set
-        of blocks of 4 x 4 cells (the blocks its rays visited and their eight neighbouring blocks, one bit per block).
-        What a ray sees depends only on the states of the cells it passes up to its stopping cell and on their
-        neighbours (the frontier test). So at each call, with the changes since the previous call gathered per block
-        (the box of the changed cells of each block), a vertex whose watch set meets no changed block keeps its view
-        as it is; otherwise, for each changed box grown by one cell that the watch set meets, the rays that enter the
-        box within their reach (angular range of the box, then a slab test per ray) are cast again from one cell
-        before the box (the cells before it are unchanged and have no changed neighbour; the resumed ray follows the
-        same line from a point on it), and their old frontier cells past that point are replaced. A vertex whose own
-        position is in such a box, or whose cell was not Free, is cast again in full. Then, at every call, the
-        distinct frontier cells of every view are classified again (growing their clusters whole, once per call):
-        the gain, the open flag (open exactly when one of them is in a reported cluster, one of at least
-        minClusterSize cells) and the clusters' vertices follow, so a cluster that grew elsewhere past the minimum
-        size re-opens the vertices that see it. Closed vertices skip the blocks whose changes only turned cells
-        Occupied (such a change can only shorten rays and remove frontier cells, never let a vertex see more): their
-        view is then a superset of what they see, and when that superset meets a reported cluster, the vertex is cast
-        again in full before being re-opened.
+        With pruning and ReopenPolicy::TrackGrid or Notified, the detector keeps, for each vertex it cast, its view: per
+        ray the distance at which it leaves the last cell it visited (the stopping cell included, its reach), the
+        frontier cells each ray passes (with the distance where it leaves them), their distinct set, and a watch set of
+        blocks of 4 x 4 cells (the blocks its rays visited and their eight neighbouring blocks, one bit per block). What
+        a ray sees depends only on the states of the cells it passes up to its stopping cell and on their neighbours
+        (the frontier test). So at each call, with the changes since the previous call gathered per block (the box of
+        the changed cells of each block), a vertex whose watch set meets no changed block keeps its view as it is;
+        otherwise, for each changed box grown by one cell that the watch set meets, the rays that enter the box within
+        their reach (angular range of the box, then a slab test per ray) are cast again from one cell before the box
+        (the cells before it are unchanged and have no changed neighbour; the resumed ray follows the same line from a
+        point on it), and their old frontier cells past that point are replaced. For an open vertex (which follows every
+        change) such a ray stops again before the first cell past the last changed box it meets within its old reach,
+        when its old cast got there: from that cell on nothing it reads changed, so its old frontier cells from there on
+        and its reach are kept, and the work is the cells around the changes, not the rest of the ray. A vertex whose
+        own position is in such a box, or whose cell was not Free, is cast again in full. Then, at every call, the
+        distinct frontier cells of every view are classified again (growing their clusters whole, once per call): the
+        gain, the open flag (open exactly when one of them is in a reported cluster, one of at least minClusterSize
+        cells) and the clusters' vertices follow, so a cluster that grew elsewhere past the minimum size re-opens the
+        vertices that see it. Closed vertices skip the blocks whose changes only turned cells Occupied (such a change
+        can only shorten rays and remove frontier cells, never let a vertex see more): their view is then a superset of
+        what they see, and when that superset meets a reported cluster, the vertex is cast again in full before being
+        re-opened.
 
         @par Scope test: skipping the vertices far from any frontier
         With pruning and TrackGrid or Notified, the detector also keeps a frontier-cell map: one flag per cell, tested
         again at each call for the cells of the changed boxes grown by one cell (the frontier test reads the four or
-        eight neighbours), and the list of the flagged cells of each block of 16 x 16 cells. Before a vertex is cast
-        (in full: seen for the first time, moved, re-opened, or its view about to be replaced; or in part: a change
-        meets its watch set), the scope test looks for a frontier cell of a reported cluster (classifying it, which
-        grows its cluster; with minClusterSize 1 every flagged cell counts) within scopeRadius of its position (the
-        distance to the cell's square, over the blocks that meet the scope disc). Every cell a ray passes is within
-        scopeRadius of the vertex, so a vertex for which the test fails sees no reported cluster: it is closed
-        without casting (gain 0) and its view is dropped ("skipped"). A skipped vertex is re-checked (the scope
-        test again, then a full cast if it passes) only at a call where a reported cluster with a cell that became a
-        frontier cell since the previous call has a block within scopeRadius of it (with minClusterSize 1: where such
-        a new cell has its block within scopeRadius): a reported cluster without a new cell is made of cells that
-        were frontier cells at the previous call and so lies within a cluster reported then, which the vertex had
-        none of within scope. So skipping is exact, like the rest of the pruning; the clusters the scope test and
-        the triggers grow are reported only when a vertex's rays reach them.
+        eight neighbours), and the list of the flagged cells of each block of 16 x 16 cells; with TrackGrid, also a code
+        per cell kept with it (not Free, frontier cell, other Free cell), which is what the rays read: one byte per cell
+        instead of the cell and its neighbours. Before a vertex is cast (in full: seen for the first time, moved,
+        re-opened, or its view about to be replaced; or in part: a change meets its watch set), the scope test looks for
+        a frontier cell of a reported cluster (classifying it, which grows its cluster; with minClusterSize 1 every
+        flagged cell counts) within scopeRadius of its position (the distance to the cell's square, over the blocks that
+        meet the scope disc). Every cell a ray passes is within scopeRadius of the vertex, so a vertex for which the
+        test fails sees no reported cluster: it is closed without casting (gain 0) and its view is dropped ("skipped").
+        A skipped vertex is re-checked (the scope test again, then a full cast if it passes) only at a call where a
+        reported cluster with a cell that became a frontier cell since the previous call has a block within scopeRadius
+        of it (with minClusterSize 1: where such a new cell has its block within scopeRadius): a reported cluster
+        without a new cell is made of cells that were frontier cells at the previous call and so lies within a cluster
+        reported then, which the vertex had none of within scope. So skipping is exact, like the rest of the pruning;
+        the clusters the scope test and the triggers grow are reported only when a vertex's rays reach them.
 
         Hence, with TrackGrid, after every call a vertex is open exactly when
         its rays reach a cell of a reported cluster, and pruning changes neither the clusters nor the gains, only the

@@ -127,6 +127,62 @@ TEST(SrmFrontierDetector, ReopensWhenACellInScopeBecomesUnknownOrFree)
     EXPECT_EQ(r.stats.verticesClosed, 1u);
 }
 
+TEST(SrmFrontierDetector, ChangesInTheMiddleOfTheRaysRecastOnlyWhatTheyTouch)
+{
+    // A corridor with A at its left end and unexplored space at its right end, 4 m away (inside the 5 m scope):
+    // changes halfway along A's rays (a cell turning Occupied, then Free; a cell turning Unknown, then Free) are
+    // followed by re-casting the rays through them only as far as the changed cells, the far part of each ray
+    // being kept. What A sees stays what a fresh cast sees (clusters, cells, vertices, gain).
+    const std::string free = "#" + std::string(44, '.') + std::string(15, '?');
+    std::vector<std::string> rows = {std::string(60, '#'), free, free, "#..A" + free.substr(4), free, free,
+                                     std::string(60, '#')};
+    Drawn d = draw(rows);
+    const GridGeometry &g = d.grid.geometry();
+    const Position a = d.marks.at('A');
+    FrontierOptions o = craftedOptions();
+    o.scopeRadius = 5.0;
+    RoadMap roadMap = roadMapAt({a});
+    SrmFrontierDetector srmDetector(o);
+    auto expectAsFresh = [&](const FrontierResult &r, const char *what) -> FrontierResult
+    {
+        const FrontierResult fresh = run(FrontierMethod::SrmUnpruned, d.grid, roadMap, a, o);
+        EXPECT_EQ(clusterSets(r, g), clusterSets(fresh, g)) << what;
+        EXPECT_EQ(r.vertexGain, fresh.vertexGain) << what;
+        EXPECT_EQ(r.clusters.size(), fresh.clusters.size()) << what;
+        for (std::size_t k = 0; k < std::min(r.clusters.size(), fresh.clusters.size()); ++k)
+            EXPECT_EQ(r.clusters[k].vertices, fresh.clusters[k].vertices) << what;
+        return fresh;
+    };
+    const FrontierResult first = srmDetector.detect(d.grid, roadMap, a);
+    ASSERT_EQ(first.clusters.size(), 1u);
+    const FrontierResult full = expectAsFresh(first, "first call");
+    EXPECT_GT(first.vertexGain[0], 0.0);
+
+    setState(d.grid, Index(20, 3), CellState::Occupied);
+    FrontierResult r = srmDetector.detect(d.grid, roadMap, a);
+    expectAsFresh(r, "a cell halfway turned Occupied");
+    EXPECT_EQ(r.stats.verticesChecked, 1u);
+    EXPECT_LT(r.vertexGain[0], first.vertexGain[0]);  // it hides part of the frontier
+    // Only the rays through the changed cell's box are cast again, from one cell before it to one cell past it.
+    EXPECT_LT(r.stats.cellsVisited * 4, full.stats.cellsVisited);
+
+    setState(d.grid, Index(20, 3), CellState::Free);
+    r = srmDetector.detect(d.grid, roadMap, a);
+    expectAsFresh(r, "the cell Free again");
+    EXPECT_EQ(r.vertexGain[0], first.vertexGain[0]);
+    EXPECT_LT(r.stats.cellsVisited * 4, full.stats.cellsVisited);
+
+    setState(d.grid, Index(25, 1), CellState::Unknown);
+    r = srmDetector.detect(d.grid, roadMap, a);
+    expectAsFresh(r, "a cell halfway turned Unknown");
+    EXPECT_EQ(r.clusters.size(), 2u);
+
+    setState(d.grid, Index(25, 1), CellState::Free);
+    r = srmDetector.detect(d.grid, roadMap, a);
+    expectAsFresh(r, "that cell Free again");
+    EXPECT_EQ(r.vertexGain[0], first.vertexGain[0]);
+}
+
 TEST(SrmFrontierDetector, ReopensWhenAWallOpensTheViewOfAFrontier)
 {
     Drawn d = draw({"##############",  //

@@ -23,6 +23,8 @@ namespace srm
         {
             /** Largest gap between the points shortcut() tries to join [m]. */
             constexpr double kShortcutSpacing = 0.1;
+            /** Passes of shortcut()'s corner cutting. */
+            constexpr int kCornerPasses = 8;
 
             /** A sampler of the plane whose generator is seeded (OMPL's default samplers take seeds from the
                 process-wide sequence, so two runs in one process would differ). */
@@ -151,6 +153,51 @@ namespace srm
                     ++j;
                 out.push_back(points[j]);
                 i = j;
+            }
+            // Then the corners are cut: at each inner waypoint, the points a half (a quarter, an eighth, a
+            // sixteenth) of the way back along the previous segment and on along the next are joined when that
+            // motion is valid, the waypoint giving way to the two; a few passes, then the waypoints that have become
+            // unnecessary are dropped. The greedy pass keeps a waypoint where the line of sight around an obstacle's
+            // corner is lost, often well off the corner (a road-map vertex); cutting moves the path onto the corner.
+            // Only paths with the planning clearance: cut to the execution clearance, a path would be blocked by
+            // the next scan's range noise.
+            const std::size_t fixed = escape ? 2 : 1;  // the escape motion stays as it is
+            for (int pass = 0; planning && pass < kCornerPasses; ++pass)
+            {
+                bool cut = false;
+                std::vector<Position> next(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(fixed));
+                for (std::size_t k = fixed; k < out.size(); ++k)
+                {
+                    if (k + 1 == out.size())
+                    {
+                        next.push_back(out[k]);
+                        break;
+                    }
+                    const Position &before = next.back(), &corner = out[k], &after = out[k + 1];
+                    bool done = false;
+                    for (double f = 0.5; f >= 1.0 / 16.0 && !done; f *= 0.5)
+                    {
+                        const Position u = corner + f * (before - corner), v = corner + f * (after - corner);
+                        if ((u - v).norm() < 1e-3)
+                            break;
+                        if (motionAllowed(u, v, planning))
+                        {
+                            next.push_back(u);
+                            next.push_back(v);
+                            cut = done = true;
+                        }
+                    }
+                    if (!done)
+                        next.push_back(corner);
+                }
+                // Waypoints that the motion from the last kept one to the next makes unnecessary.
+                std::vector<Position> kept(next.begin(), next.begin() + static_cast<std::ptrdiff_t>(fixed));
+                for (std::size_t k = fixed; k < next.size(); ++k)
+                    if (k + 1 == next.size() || !motionAllowed(kept.back(), next[k + 1], planning))
+                        kept.push_back(next[k]);
+                out = std::move(kept);
+                if (!cut)
+                    break;
             }
             return out;
         }

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 
 #include "ExplorationTestMaps.h"
@@ -75,4 +79,33 @@ TEST(PlanningContext, SolveRunsAnOmplPlannerAndReportsFailures)
     EXPECT_FALSE(closed.context.solve(
         [&closed] { return std::make_shared<ompl::geometric::RRTConnect>(closed.context.planSetup()->getSpaceInformation()); },
         Position(0.5, 0.8), Position(3.2, 0.8), 0.2, 0));
+}
+
+TEST(PlanningContext, ShortcutPullsADetourTautThroughTheDoor)
+{
+    // A road-map-like detour through the door (wall at x = 2.0 m, door y in [1.2, 1.8)): waypoints far off the
+    // straight way. The shortcut path must be nearly as short as any valid path can be: every path from a to b
+    // crosses the wall's line inside the door at a place where the robot fits, so the least |a - q| + |q - b| over
+    // those places q (brute force, 1 mm apart) bounds every valid path's length from below.
+    KnownMap map;
+    const Position a(1.0, 0.5), b(3.0, 0.5);
+    const std::vector<Position> detour{a, Position(1.2, 2.5), Position(1.6, 1.5), Position(2.4, 1.5), Position(2.8, 2.5), b};
+    for (std::size_t i = 1; i < detour.size(); ++i)
+        ASSERT_TRUE(map.context.motionAllowed(detour[i - 1], detour[i], true)) << i;
+    const auto s = map.context.shortcut(detour);
+    EXPECT_EQ(s.front(), a);
+    EXPECT_EQ(s.back(), b);
+    EXPECT_EQ(map.invalidSamples(s), 0u);
+    for (std::size_t i = 1; i < s.size(); ++i)
+        EXPECT_TRUE(map.context.motionAllowed(s[i - 1], s[i], true));
+    double bound = std::numeric_limits<double>::infinity();
+    for (double y = 1.2; y < 1.8; y += 0.001)
+        if (map.context.fitsForPlanning(Position(2.025, y)))
+            bound = std::min(bound, (Position(2.025, y) - a).norm() + (b - Position(2.025, y)).norm());
+    ASSERT_TRUE(std::isfinite(bound));
+    double length = 0.0;
+    for (std::size_t i = 1; i < s.size(); ++i)
+        length += (s[i] - s[i - 1]).norm();
+    EXPECT_GE(length, bound - 1e-9);
+    EXPECT_LE(length, 1.05 * bound) << "the detour's waypoints were kept (the greedy pass alone: 1.32 x)";
 }

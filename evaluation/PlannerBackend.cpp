@@ -76,6 +76,10 @@ namespace srm
                 return nullptr;
             }
 
+            /** Cost factor of a recovery step into a cell below the planning clearance (GridBackend, execution
+                clearance). */
+            constexpr double kTightCellCost = 4.0;
+
             std::string joined(const std::vector<std::string> &names)
             {
                 std::string out;
@@ -122,8 +126,18 @@ namespace srm
             if (!searched_)
                 return true;
             const double radius = planning ? context_->planRadius() : context_->execRadius();
-            search_->run({g.linear(*startCell)}, [&](const Index &c)
-                         { return grid.state(c) == CellState::Free && field.distance(c) >= radius; });
+            auto passable = [&](const Index &c) { return grid.state(c) == CellState::Free && field.distance(c) >= radius; };
+            if (planning)
+                search_->run({g.linear(*startCell)}, passable);
+            else
+            {
+                // The recovery goes through cells below the planning clearance only where it must: they cost
+                // kTightCellCost times their length (its distances are that cost), so its paths keep the margin
+                // against range noise elsewhere.
+                const double planRadius = context_->planRadius();
+                search_->runWithCost({g.linear(*startCell)}, passable, [&](const Index &c)
+                                     { return field.distance(c) >= planRadius ? 1.0 : kTightCellCost; });
+            }
             return true;
         }
 
@@ -185,7 +199,9 @@ namespace srm
             // from elsewhere in the start cell may clip a corner cell the search never entered (the shortcut drops
             // the centre when the direct motion is valid).
             cells.insert(cells.begin() + (from_ != robot ? 1 : 0), from_);
-            return context_->shortcut(cells, clearance_ == Clearance::Planning);
+            // Shortcuts keep the planning clearance, also for the recovery: its path stays a cell-by-cell one where
+            // only the execution clearance fits, and is straightened where the margin fits.
+            return context_->shortcut(cells, true);
         }
 
         bool GridBackend::failureIsFinal() const

@@ -13,6 +13,7 @@
 #include <limits>
 #include <queue>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "srm/GridGeometry.h"
@@ -64,6 +65,17 @@ namespace srm
         std::size_t run(const std::vector<std::size_t> &sources, Passable &&passable,
                         const std::vector<std::size_t> &targets = {},
                         std::size_t stopAfterTargets = std::numeric_limits<std::size_t>::max())
+        {
+            return runWithCost(sources, std::forward<Passable>(passable), [](const Index &) { return 1.0; }, targets,
+                               stopAfterTargets);
+        }
+
+        /** \brief As run(), a step into cell m costing its length times \a cost(m) (>= 1, so that the heuristic
+            stays admissible): distance() is then that cost, not metres. */
+        template <class Passable, class Cost>
+        std::size_t runWithCost(const std::vector<std::size_t> &sources, Passable &&passable, Cost &&cost,
+                                const std::vector<std::size_t> &targets = {},
+                                std::size_t stopAfterTargets = std::numeric_limits<std::size_t>::max())
         {
             const std::size_t n = g_.cellCount();
             distance_.assign(n, std::numeric_limits<double>::infinity());
@@ -125,7 +137,7 @@ namespace srm
                         if (dx != 0 && dy != 0 &&
                             (!passable(Index(ci.x() + dx, ci.y())) || !passable(Index(ci.x(), ci.y() + dy))))
                             continue;  // no corner cutting
-                        const double nd = d + res * (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0);
+                        const double nd = d + res * (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * cost(m);
                         const std::size_t l = g_.linear(m);
                         if (nd < distance_[l])
                         {

@@ -169,3 +169,25 @@ TEST(GridSearch, SeveralTargetsAndSources)
     EXPECT_NEAR(search.distance(g.linear(Index(17, 2))), 0.2, 1e-12);
     EXPECT_NEAR(search.distance(g.linear(Index(3, 2))), 0.3, 1e-12);
 }
+
+TEST(GridSearch, CellCostsMakeThePathGoRoundExpensiveCells)
+{
+    // 20 x 10 cells; the block x in [8, 12), y < 7 costs 10 per metre. Straight through it: 16 steps, 4 of them
+    // in the block, 12 + 40 = 52 steps' worth; round it (up to row 7 and back) is far cheaper.
+    const GridGeometry g = grid(20, 10);
+    auto expensive = [](const Index &c) { return c.x() >= 8 && c.x() < 12 && c.y() < 7; };
+    GridSearch search(g);
+    const std::size_t from = g.linear(Index(2, 2)), to = g.linear(Index(18, 2));
+    search.runWithCost({from}, [](const Index &) { return true; },
+                       [&](const Index &c) { return expensive(c) ? 10.0 : 1.0; });
+    EXPECT_LT(search.distance(to), 5.2);
+    EXPECT_GT(search.distance(to), 1.6);  // longer than the straight 16 steps
+    for (const std::size_t c : search.pathTo(to))
+        EXPECT_FALSE(expensive(g.fromLinear(c))) << g.fromLinear(c).x() << ", " << g.fromLinear(c).y();
+    // Cost 1 everywhere: the distances of run().
+    GridSearch plain(g);
+    plain.run({from}, [](const Index &) { return true; });
+    search.runWithCost({from}, [](const Index &) { return true; }, [](const Index &) { return 1.0; });
+    for (std::size_t c = 0; c < g.cellCount(); ++c)
+        EXPECT_DOUBLE_EQ(search.distance(c), plain.distance(c)) << c;
+}

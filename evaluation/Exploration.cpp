@@ -14,6 +14,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <utility>
+#include <optional>
 
 #include <ompl/geometric/PathGeometric.h>
 
@@ -493,7 +495,10 @@ namespace srm
                 }
             }
 
-            void finish(bool finished, const std::string &reason)
+            /** \a left: why the clusters of the last detection are left, when the caller has classified them
+                already (classifyClustersLeft()). */
+            void finish(bool finished, const std::string &reason,
+                        std::optional<std::map<std::string, std::size_t>> left = std::nullopt)
             {
                 ended = true;
                 auto &m = result.metrics;
@@ -510,15 +515,16 @@ namespace srm
                 m.exploredArea = static_cast<double>(maps.knownCells()) * maps.grid().geometry().cellArea();
                 m.decisions = result.decisions.size();
                 m.roadMapVertices = maps.roadMap().vertexCount();
-                countClustersLeft();
+                countClustersLeft(left ? std::move(*left) : classifyClustersLeft());
             }
 
             /** No backend offers a candidate: "explored" when every cluster left is unreachable, unobservable or low
                 in information (nothingLeftToExplore()), "stuck" otherwise. */
             void finishWithoutCandidates()
             {
-                const bool done = nothingLeftToExplore(classifyClustersLeft());
-                finish(done, done ? "explored" : "stuck");
+                std::map<std::string, std::size_t> left = classifyClustersLeft();
+                const bool done = nothingLeftToExplore(left);
+                finish(done, done ? "explored" : "stuck", std::move(left));
             }
 
             std::map<std::string, std::size_t> classifyClustersLeft() const
@@ -528,11 +534,11 @@ namespace srm
             }
 
             /** The clusters of the last detection, those the robot could reach, and why they are left. */
-            void countClustersLeft()
+            void countClustersLeft(std::map<std::string, std::size_t> left)
             {
                 auto &m = result.metrics;
                 m.clustersLeft = frontiers.clusters.size();
-                m.clustersLeftByReason = classifyClustersLeft();
+                m.clustersLeftByReason = std::move(left);
                 m.reachableClustersLeft = m.clustersLeft - (m.clustersLeftByReason.count("unreachable")
                                                                 ? m.clustersLeftByReason.at("unreachable")
                                                                 : 0);

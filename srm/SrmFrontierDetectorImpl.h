@@ -328,7 +328,7 @@ namespace srm
             vertex when 0): their frontier cells go to newHits (rayHitEnd: where each ray's end); with \a view, the
             rays' reach and the blocks they visit (castBits) are recorded. \a bounded (with \a rays and \a view): a
             ray stops before the first cell past resumeEnd[k] that its old cast reached (rayStopped, rayStop), its
-            reach then left as it was. The traversal is traverseSegment()'s, with the same arithmetic. */
+            reach then left as it was. The traversal is traverseSegment()'s (detail::GridWalk). */
         void castRays(const OccupancyGrid &grid, const Position &p, const std::vector<std::uint32_t> *rays, View *view,
                       bool bounded, const FrontierOptions &options, FrontierStats &stats);
 

@@ -139,7 +139,6 @@ namespace srm
         std::uint64_t *const cast = castBits.data();
         const auto blocksPerRow = static_cast<std::size_t>(blocksX);
         const auto w = static_cast<std::size_t>(width);
-        const double inv = 1.0 / g.resolution;
         constexpr double inf = std::numeric_limits<double>::infinity();
         std::size_t visited = 0;
         if (rays != nullptr)
@@ -159,75 +158,90 @@ namespace srm
             // From the vertex exactly as the model says; a resumed ray follows the same line from a point on it.
             const Position a = from > 0.0 ? Position(p + from * d) : p;
             const Position b = p + options.scopeRadius * d;
-            // The traversal of traverseSegment() (RayTracing.h), with the same arithmetic, so that it visits the
-            // same cells with the same parameters, specialised to the ray's test (inlined, the linear index
-            // followed step by step).
-            double tc0 = 0.0, tc1 = 1.0;
-            if (clipSegmentToGrid(g, a, b, tc0, tc1))
+            // The traversal of traverseSegment() (RayTracing.h, detail::GridWalk: the same cells with the same
+            // parameters, corners included), specialised to the ray's test (inlined, the linear index followed step
+            // by step).
+            detail::GridWalk walk;
+            if (walk.start(g, a, b))
             {
-                const double ux = (a.x() - g.origin.x()) * inv, uy = (a.y() - g.origin.y()) * inv;
-                const double dx = (b.x() - a.x()) * inv, dy = (b.y() - a.y()) * inv;
-                const double sx = ux + tc0 * dx, sy = uy + tc0 * dy;
-                const double ex = ux + tc1 * dx, ey = uy + tc1 * dy;
-                auto cellOf = [](double v, int m) { return std::clamp(static_cast<int>(std::floor(v)), 0, m - 1); };
-                int x = cellOf(sx, width), y = cellOf(sy, height);
-                const int endX = cellOf(ex, width), endY = cellOf(ey, height);
-                const int stepX = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
-                const int stepY = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
-                const double tDeltaX = stepX != 0 ? std::abs(1.0 / dx) : inf;
-                const double tDeltaY = stepY != 0 ? std::abs(1.0 / dy) : inf;
-                double tMaxX = stepX > 0 ? (x + 1 - ux) / dx : (stepX < 0 ? (x - ux) / dx : inf);
-                double tMaxY = stepY > 0 ? (y + 1 - uy) / dy : (stepY < 0 ? (y - uy) / dy : inf);
+                const auto &[tc0, tc1, x0, y0, endX, endY, stepX, stepY, tDeltaX, tDeltaY, tMaxX0, tMaxY0,
+                             maxSteps] = walk;
+                int x = x0, y = y0;
+                double tMaxX = tMaxX0, tMaxY = tMaxY0;
                 double tEnter = tc0;
-                const int maxSteps = std::abs(endX - x) + std::abs(endY - y) + 1;
                 const std::ptrdiff_t rowStep = stepY * static_cast<std::ptrdiff_t>(w);
                 std::size_t i = static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x);
-                for (int step = 0; step <= maxSteps; ++step)
+                // One cell (cx, cy), linear index ci, entered and left at tIn, tOut: false ends the ray.
+                auto visit = [&](int cx, int cy, std::size_t ci, double tIn, double tOut)
                 {
-                    const bool last = (x == endX && y == endY) || step == maxSteps;
-                    const double tExit = last ? tc1 : std::min({tMaxX, tMaxY, tc1});
                     if constexpr (Bounded)
                     {
                         // The first cell wholly past stopAfter that is not a sliver (so that the old hits can be
                         // told apart by distance) and that the old cast reached: stop before it.
-                        const double dEnter = from + tEnter * length;
-                        if (dEnter >= stopAfter && (tExit - tEnter) * length >= magic::sliver &&
+                        const double dEnter = from + tIn * length;
+                        if (dEnter >= stopAfter && (tOut - tIn) * length >= magic::sliver &&
                             oldReach > dEnter + 0.5 * magic::sliver)
                         {
                             stopped = true;
                             rayStop[k] = dEnter;
-                            break;
+                            return false;
                         }
                     }
                     ++visited;
-                    tLast = tExit;
+                    tLast = tOut;
                     if constexpr (Record)
                     {
-                        // x, y >= 0 here: unsigned division, a shift.
+                        // cx, cy >= 0 here: unsigned division, a shift.
                         const std::size_t blk =
-                            static_cast<std::size_t>(static_cast<unsigned>(y) / magic::reopenBlockSize) * blocksPerRow +
-                            static_cast<std::size_t>(static_cast<unsigned>(x) / magic::reopenBlockSize);
+                            static_cast<std::size_t>(static_cast<unsigned>(cy) / magic::reopenBlockSize) * blocksPerRow +
+                            static_cast<std::size_t>(static_cast<unsigned>(cx) / magic::reopenBlockSize);
                         // Unconditionally: a branch on "new block" would be mispredicted every few cells.
                         cast[blk >> 6] |= std::uint64_t{1} << (blk & 63u);
                     }
-                    const std::uint8_t code = test(x, y, i);
+                    const std::uint8_t code = test(cx, cy, ci);
                     if (code != 0)
                     {
                         if ((code & cellBlocks) != 0)
-                            break;
-                        newHits.push_back(
-                            {k, static_cast<std::uint32_t>(i), static_cast<float>(from + tExit * length)});
+                            return false;
+                        newHits.push_back({k, static_cast<std::uint32_t>(ci), static_cast<float>(from + tOut * length)});
                     }
-                    if (last)
+                    return true;
+                };
+                for (int step = 0; step <= maxSteps; ++step)
+                {
+                    const bool last = (x == endX && y == endY) || step == maxSteps;
+                    const double tExit = last ? tc1 : std::min({tMaxX, tMaxY, tc1});
+                    if (!visit(x, y, i, tEnter, tExit) || last)
                         break;
                     tEnter = tExit;
-                    // One step along x or y, written as selects (no branch to mispredict on diagonal rays).
-                    const bool alongX = tMaxX <= tMaxY;
-                    x += alongX ? stepX : 0;
-                    y += alongX ? 0 : stepY;
-                    i = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + (alongX ? stepX : rowStep));
-                    tMaxX = alongX ? tMaxX + tDeltaX : tMaxX;
-                    tMaxY = alongX ? tMaxY : tMaxY + tDeltaY;
+                    if (walk.throughCorner(x, y, tMaxX, tMaxY))
+                    {
+                        // Through the corner: both side cells (those inside the grid), then the diagonal one.
+                        const int sx = x + stepX, sy = y + stepY;
+                        if (sx >= 0 && sx < width &&
+                            !visit(sx, y, static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + stepX), tExit,
+                                   tExit))
+                            break;
+                        if (sy >= 0 && sy < height &&
+                            !visit(x, sy, static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + rowStep), tExit,
+                                   tExit))
+                            break;
+                        x = sx;
+                        y = sy;
+                        i = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + stepX + rowStep);
+                        tMaxX += tDeltaX;
+                        tMaxY += tDeltaY;
+                    }
+                    else
+                    {
+                        // One step along x or y, written as selects (no branch to mispredict on diagonal rays).
+                        const bool alongX = tMaxX <= tMaxY;
+                        x += alongX ? stepX : 0;
+                        y += alongX ? 0 : stepY;
+                        i = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + (alongX ? stepX : rowStep));
+                        tMaxX = alongX ? tMaxX + tDeltaX : tMaxX;
+                        tMaxY = alongX ? tMaxY : tMaxY + tDeltaY;
+                    }
                     if (x < 0 || y < 0 || x >= width || y >= height)
                         break;
                 }

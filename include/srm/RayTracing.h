@@ -51,6 +51,57 @@ namespace srm
         return clipSegmentToBox(a, b, g.origin, g.maxCorner(), t0, t1);
     }
 
+    namespace detail
+    {
+        /** \brief The start of traverseSegment()'s walk (Amanatides & Woo), for loops that run it themselves (the
+            frontier detector's ray casting): in grid coordinates, cell (i, j) covers [i, i+1) x [j, j+1). */
+        struct GridWalk
+        {
+            double tc0{0.0}, tc1{1.0};  ///< the part of the segment inside the grid, on [0, 1]
+            int x{0}, y{0};             ///< the first cell
+            int endX{0}, endY{0};       ///< the last cell
+            int stepX{0}, stepY{0};     ///< -1, 0 or 1
+            double tDeltaX{0.0}, tDeltaY{0.0};  ///< parameter per cell along x, y
+            double tMaxX{0.0}, tMaxY{0.0};      ///< parameter of the first x, y cell boundary
+            int maxSteps{0};            ///< every step moves one cell closer to the end cell; guards against rounding
+
+            /** \return false when the segment misses the grid (or the grid is empty). */
+            bool start(const GridGeometry &g, const Position &a, const Position &b)
+            {
+                if (g.width <= 0 || g.height <= 0 || !clipSegmentToGrid(g, a, b, tc0, tc1))
+                    return false;
+                const double inv = 1.0 / g.resolution;
+                const double ux = (a.x() - g.origin.x()) * inv, uy = (a.y() - g.origin.y()) * inv;
+                const double dx = (b.x() - a.x()) * inv, dy = (b.y() - a.y()) * inv;
+                const double sx = ux + tc0 * dx, sy = uy + tc0 * dy;
+                const double ex = ux + tc1 * dx, ey = uy + tc1 * dy;
+                auto cellOf = [](double v, int n) { return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1); };
+                x = cellOf(sx, g.width);
+                y = cellOf(sy, g.height);
+                endX = cellOf(ex, g.width);
+                endY = cellOf(ey, g.height);
+                stepX = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
+                stepY = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
+                constexpr double inf = std::numeric_limits<double>::infinity();
+                tDeltaX = stepX != 0 ? std::abs(1.0 / dx) : inf;
+                tDeltaY = stepY != 0 ? std::abs(1.0 / dy) : inf;
+                tMaxX = stepX > 0 ? (x + 1 - ux) / dx : (stepX < 0 ? (x - ux) / dx : inf);
+                tMaxY = stepY > 0 ? (y + 1 - uy) / dy : (stepY < 0 ? (y - uy) / dy : inf);
+                maxSteps = std::abs(endX - x) + std::abs(endY - y) + 1;
+                return true;
+            }
+
+            /** \brief Whether the step from cell (\a cx, \a cy), with the next boundaries at \a maxX, \a maxY,
+                passes through the cell's corner (to within 1e-9 of a cell), not next to the end cell: then both
+                cells beside the corner are visited before the diagonal one (traverseSegment()). */
+            bool throughCorner(int cx, int cy, double maxX, double maxY) const
+            {
+                return stepX != 0 && stepY != 0 && std::abs(maxX - maxY) <= 1e-9 * std::min(tDeltaX, tDeltaY) &&
+                       !(cx + stepX == endX && cy == endY) && !(cx == endX && cy + stepY == endY);
+            }
+        };
+    }  // namespace detail
+
     /** \brief Visit every cell that the segment a -> b crosses, in order, by the grid traversal of
         Amanatides & Woo ("A fast voxel traversal algorithm for ray tracing", Eurographics 1987).
 
@@ -71,28 +122,13 @@ namespace srm
     template <class Action>
     bool traverseSegment(const GridGeometry &g, const Position &a, const Position &b, Action &&action)
     {
-        double tc0 = 0.0, tc1 = 1.0;
-        if (g.width <= 0 || g.height <= 0 || !clipSegmentToGrid(g, a, b, tc0, tc1))
+        detail::GridWalk walk;
+        if (!walk.start(g, a, b))
             return true;
-        const double inv = 1.0 / g.resolution;
-        // Grid coordinates: cell (i, j) covers [i, i+1) x [j, j+1).
-        const double ux = (a.x() - g.origin.x()) * inv, uy = (a.y() - g.origin.y()) * inv;
-        const double dx = (b.x() - a.x()) * inv, dy = (b.y() - a.y()) * inv;
-        const double sx = ux + tc0 * dx, sy = uy + tc0 * dy;
-        const double ex = ux + tc1 * dx, ey = uy + tc1 * dy;
-        auto cellOf = [](double v, int n) { return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1); };
-        int x = cellOf(sx, g.width), y = cellOf(sy, g.height);
-        const int endX = cellOf(ex, g.width), endY = cellOf(ey, g.height);
-        const int stepX = dx > 0.0 ? 1 : (dx < 0.0 ? -1 : 0);
-        const int stepY = dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
-        constexpr double inf = std::numeric_limits<double>::infinity();
-        const double tDeltaX = stepX != 0 ? std::abs(1.0 / dx) : inf;
-        const double tDeltaY = stepY != 0 ? std::abs(1.0 / dy) : inf;
-        double tMaxX = stepX > 0 ? (x + 1 - ux) / dx : (stepX < 0 ? (x - ux) / dx : inf);
-        double tMaxY = stepY > 0 ? (y + 1 - uy) / dy : (stepY < 0 ? (y - uy) / dy : inf);
+        const auto &[tc0, tc1, x0, y0, endX, endY, stepX, stepY, tDeltaX, tDeltaY, tMaxX0, tMaxY0, maxSteps] = walk;
+        int x = x0, y = y0;
+        double tMaxX = tMaxX0, tMaxY = tMaxY0;
         double tEnter = tc0;
-        // Every step moves one cell closer to the end cell; the bound guards against rounding.
-        const int maxSteps = std::abs(endX - x) + std::abs(endY - y) + 1;
         for (int step = 0; step <= maxSteps; ++step)
         {
             const bool last = (x == endX && y == endY) || step == maxSteps;
@@ -102,8 +138,7 @@ namespace srm
             if (last)
                 break;
             tEnter = tExit;
-            if (stepX != 0 && stepY != 0 && std::abs(tMaxX - tMaxY) <= 1e-9 * std::min(tDeltaX, tDeltaY) &&
-                !(x + stepX == endX && y == endY) && !(x == endX && y + stepY == endY))
+            if (walk.throughCorner(x, y, tMaxX, tMaxY))
             {
                 // Through the corner: both side cells (those inside the grid), then the diagonal one.
                 const Index xSide(x + stepX, y), ySide(x, y + stepY);

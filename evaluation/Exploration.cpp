@@ -450,6 +450,15 @@ namespace srm
                 const double period = 1.0 / options.robot.scanRate;
                 auto &m = result.metrics;
                 newRoom = false;
+                DecisionRecord &rec = result.decisions.back();
+                const double driven0 = follower.pathLength(), entropy0 = maps.grid().entropy();
+                const auto end = [&](const char *outcome)
+                {
+                    rec.outcome = outcome;
+                    rec.driven = follower.pathLength() - driven0;
+                    rec.entropyReduced = entropy0 - maps.grid().entropy();
+                };
+                end("arrived");  // a path that ends without a step
                 while (follower.hasPath())
                 {
                     const PathFollower::Outcome outcome = follower.advance(period);
@@ -457,6 +466,7 @@ namespace srm
                     {
                         ++m.replans;
                         ++m.replansBlocked;
+                        end("blocked");
                         break;
                     }
                     scan();
@@ -470,26 +480,33 @@ namespace srm
                             book.block(targetCells);
                             m.clustersBlocked = book.blockedClusters();
                         }
+                        end("arrived");
                         break;
                     }
                     if (missionTime() >= options.missionTimeLimit)
+                    {
+                        end("time_limit");
                         break;
+                    }
                     if (follower.remainingPathBlocked())
                     {
                         ++m.replans;
                         ++m.replansBlocked;
+                        end("blocked");
                         break;
                     }
                     if (targetExplored())
                     {
                         ++m.replans;
                         ++m.replansExplored;
+                        end("target_explored");
                         break;
                     }
                     if (newRoom && strategy->replanOnNewRoom())
                     {
                         ++m.replans;
                         ++m.replansNewRoom;
+                        end("new_room");
                         break;
                     }
                 }

@@ -146,7 +146,7 @@ namespace srm
         {
             std::ostringstream o;
             o << "mission_time_s,robot_x_m,robot_y_m,goal_x_m,goal_y_m,clusters,candidates,planned,planned_length_m,"
-                 "detection_time_s,decision_time_s,planning_time_s,optimization_time_s,candidates_from,planned_by,reason\n";
+                 "detection_time_s,decision_time_s,planning_time_s,optimization_time_s,candidates_from,planned_by,outcome,driven_m,entropy_reduced_bits,reason\n";
             for (const auto &d : result.decisions)
             {
                 std::string reason = d.reason;
@@ -156,7 +156,8 @@ namespace srm
                   << ',' << (d.planned ? 1 : 0) << ',' << csvNumber(d.plannedLength) << ','
                   << csvNumber(d.detectionTime) << ',' << csvNumber(d.decisionTime) << ','
                   << csvNumber(d.planningTime) << ',' << csvNumber(d.optimizationTime) << ',' << d.candidatesFrom << ','
-                  << d.plannedBy << ',' << reason << '\n';
+                  << d.plannedBy << ',' << d.outcome << ',' << csvNumber(d.driven) << ','
+                  << csvNumber(d.entropyReduced) << ',' << reason << '\n';
             }
             writeFileAtomically(path, o.str());
         }

@@ -111,6 +111,8 @@ namespace
         bool noOracle{false};
         double lambda{0.2};
         double decisionLambda{1.0};
+        double neighbourRadius{-1.0};  // < 0: the default of ExplorationOptions::roadMap
+        int maxNeighbours{-1};
     };
 
     /** The world of --map: an embedded map by name (rendered at --resolution, with its label layer and start), or
@@ -182,6 +184,10 @@ namespace
         e.decisionLambda = o.decisionLambda;
         e.start = parseStart(o.start);
         e.countComputeTime = !o.noCompute;
+        if (o.neighbourRadius >= 0.0)
+            e.roadMap.neighbourRadius = o.neighbourRadius;
+        if (o.maxNeighbours >= 0)
+            e.roadMap.maxNeighbours = o.maxNeighbours;
         if (o.noOptimize)
             e.optimize = false;
         if (o.optimize)
@@ -475,6 +481,13 @@ namespace
                         "lambda of the srm strategy's Case 2 decision I(P_opt) exp(-lambda l(P_opt)) [1/m]")
             ->check(CLI::Range(0.0, 100.0))
             ->capture_default_str();
+        cmd->add_option("--roadmap-neighbour-radius", o.neighbourRadius,
+                        "Road-map growth: a new vertex also connects to up to --roadmap-neighbours vertices within this "
+                        "distance [m] (0: Alg. 1's single edge only); default 2.5")
+            ->check(CLI::Range(0.0, 100.0));
+        cmd->add_option("--roadmap-neighbours", o.maxNeighbours,
+                        "Road-map growth: at most this many neighbour edges per new vertex; default 4")
+            ->check(CLI::Range(1, 64));
         cmd->add_flag("--no-optimize", o.noOptimize, "Do not refine paths with CEM (srm refines them by default)");
         cmd->add_flag("--optimize", o.optimize, "Refine every strategy's paths with CEM");
         cmd->add_flag("--no-compute-time", o.noCompute,

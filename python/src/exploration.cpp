@@ -410,6 +410,9 @@ namespace srm::python
                 .def_readonly("decision_time", &DecisionRecord::decisionTime)
                 .def_readonly("planning_time", &DecisionRecord::planningTime)
                 .def_readonly("optimization_time", &DecisionRecord::optimizationTime)
+                .def_readonly("outcome", &DecisionRecord::outcome)
+                .def_readonly("driven", &DecisionRecord::driven)
+                .def_readonly("entropy_reduced", &DecisionRecord::entropyReduced)
                 .def("__repr__", [](const DecisionRecord &r) {
                     return "DecisionRecord(mission_time=" + std::to_string(r.missionTime) + ", goal=(" +
                            std::to_string(r.goal.x()) + ", " + std::to_string(r.goal.y()) + "), reason='" + r.reason +

@@ -175,6 +175,17 @@ namespace
         EXPECT_NEAR(r.timeSeries.back().coverage, m.coverage, 1e-9) << what;
         for (std::size_t i = 1; i < r.decisions.size(); ++i)
             ASSERT_GE(r.decisions[i].missionTime, r.decisions[i - 1].missionTime) << "decision " << i << "; " << what;
+        // The per-decision breakdown adds up: metres driven to the path length, entropy removed to the map's drop.
+        double driven = 0.0, reduced = 0.0;
+        for (const auto &d : r.decisions)
+        {
+            EXPECT_GE(d.driven, 0.0) << what;
+            EXPECT_EQ(d.planned, d.outcome != "no_path") << "outcome '" << d.outcome << "'; " << what;
+            driven += d.driven;
+            reduced += d.entropyReduced;
+        }
+        EXPECT_NEAR(driven, m.pathLength, 1e-6 * std::max(1.0, m.pathLength)) << what;
+        EXPECT_NEAR(reduced, r.timeSeries.front().entropy - m.finalEntropy, 1e-6 * std::max(1.0, reduced)) << what;
 
         // No oscillation between two goals.
         const auto [run, at] = longestAlternation(r.decisions);

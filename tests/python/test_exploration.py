@@ -289,3 +289,33 @@ def test_plotting_writes_pngs(map4_run, small_world, tmp_path):
     quick.exploration.save_render(str(tmp_path / "cpp.png"))
     assert (tmp_path / "cpp.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert math.isfinite(quick.metrics.path_length)
+
+
+def test_decision_breakdown_adds_up(map4_run, tmp_path, capsys):
+    """scripts/decision_breakdown.py on a run's files: per-decision metres sum to the path, bad folders exit 2."""
+    import importlib.util
+    import pathlib
+    script = pathlib.Path(__file__).resolve().parents[2] / "scripts" / "decision_breakdown.py"
+    spec = importlib.util.spec_from_file_location("decision_breakdown", script)
+    breakdown = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(breakdown)
+
+    run = tmp_path / "run"
+    run.mkdir()
+    map4_run.write_metrics_json(str(run / "metrics.json"))
+    srm.write_time_series_csv(str(run / "timeseries.csv"), map4_run)
+    map4_run.write_decisions_csv(str(run / "decisions.csv"))
+    assert sum(d.driven for d in map4_run.decisions) == pytest.approx(map4_run.metrics.path_length, rel=1e-9)
+    assert all(d.outcome in breakdown.OUTCOMES for d in map4_run.decisions)
+
+    loaded = breakdown.load_run(str(run), 200.0)
+    rows = breakdown.table([loaded])
+    assert sum(r["n"] for r in rows.values()) == len(map4_run.decisions)
+    assert sum(r["m"] for r in rows.values()) == pytest.approx(map4_run.metrics.path_length, rel=1e-6)
+    assert set(rows) <= {"room", "connection"}  # the srm strategy's two cases
+    assert 0.0 <= loaded["transit"] <= map4_run.metrics.path_length + 1e-9
+    assert breakdown.main([str(run)]) == 0
+    assert "path %.1f m" % map4_run.metrics.path_length in capsys.readouterr().out
+
+    assert breakdown.main([str(tmp_path / "nothing")]) == 2
+    assert "no metrics.json" in capsys.readouterr().err

@@ -56,6 +56,12 @@ namespace srm
             double decisionTime{0.0};  ///< candidates and strategy, including its path optimizations [s]
             double planningTime{0.0};  ///< path planning [s]
             double optimizationTime{0.0}; ///< CEM on the chosen path [s]
+            /** \brief How following the path ended: "arrived", "blocked" (the path ran into what the scans found),
+                "target_explored" (its cluster was cleared on the way), "new_room" (a room appeared and the strategy
+                re-decides), "time_limit", or "no_path" (nothing planned). */
+            std::string outcome{"no_path"};
+            double driven{0.0};         ///< metres driven until the next decision [m]
+            double entropyReduced{0.0}; ///< map entropy removed by the scans until the next decision [bits]
         };
 
         /** \brief Final figures of a run (DESIGN.md section 5). */

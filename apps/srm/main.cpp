@@ -483,10 +483,10 @@ namespace
             ->capture_default_str();
         cmd->add_option("--roadmap-neighbour-radius", o.neighbourRadius,
                         "Road-map growth: a new vertex also connects to up to --roadmap-neighbours vertices within this "
-                        "distance [m] (0: Alg. 1's single edge only); default 2.5")
+                        "distance [m] (0: Alg. 1's single edge only); default 6")
             ->check(CLI::Range(0.0, 100.0));
         cmd->add_option("--roadmap-neighbours", o.maxNeighbours,
-                        "Road-map growth: at most this many neighbour edges per new vertex; default 4")
+                        "Road-map growth: at most this many neighbour edges per new vertex; default 12")
             ->check(CLI::Range(1, 64));
         cmd->add_flag("--no-optimize", o.noOptimize, "Do not refine paths with CEM (srm refines them by default)");
         cmd->add_flag("--optimize", o.optimize, "Refine every strategy's paths with CEM");

@@ -59,15 +59,18 @@ namespace srm
             FrontierMethod frontierMethod{FrontierMethod::Srm};
             /** \brief Frontier options; a cluster smaller than minClusterSize is no target. */
             FrontierOptions frontier;
-            /** \brief Road-map growth (Alg. 1), with bridging (bridgeRadius 2 m) and neighbour edges (up to 4 within
-                2.5 m) on: Alg. 1 alone grows a tree, whose paths detour through its branches and which lazy deletions
-                of edges found blocked split for good, stranding the places beyond. */
+            /** \brief Road-map growth (Alg. 1), with bridging (bridgeRadius 2 m) and neighbour edges (up to 12 within
+                6 m) on: Alg. 1 alone grows a tree, whose paths detour through its branches and which lazy deletions
+                of edges found blocked split for good, stranding the places beyond. The neighbour edges make
+                distances on G close to the shortest paths, which is what the decisions rank goals by: nearest frontier
+                on G drove 1.07 / 1.04 / 1.14 / 1.07 x nearest frontier on the grid on map1..map4 (medians of 10
+                seeds) with up to 4 edges within 2.5 m, 0.94 / 1.02 / 1.04 / 1.02 x with these (issue 11). */
             RoadMapParams roadMap = []
             {
                 RoadMapParams p;
                 p.bridgeRadius = 2.0;
-                p.neighbourRadius = 2.5;
-                p.maxNeighbours = 4;
+                p.neighbourRadius = 6.0;
+                p.maxNeighbours = 12;
                 return p;
             }();
             /** \brief Clearances. The motions the robot executes are checked on the partial map with the robot radius

@@ -46,6 +46,26 @@ namespace srm
             return out;
         }
 
+        std::vector<std::size_t> completeCandidates(std::vector<planners::TargetCandidate> &candidates,
+                                                    const FrontierResult &frontiers, PlannerBackend &fallback,
+                                                    const Position &robot, const GoalFilter &filter, GoalBook &book,
+                                                    const SemanticMap &semantic, const GridGeometry &geometry)
+        {
+            std::vector<bool> covered(frontiers.clusters.size(), false);
+            for (const auto &c : candidates)
+                covered.at(c.cluster) = true;
+            std::vector<std::size_t> added;
+            if (std::find(covered.begin(), covered.end(), false) == covered.end())
+                return added;
+            for (auto &c : frontierCandidates(frontiers, fallback, robot, false, filter, book, semantic, geometry))
+                if (!covered[c.cluster])
+                {
+                    added.push_back(c.cluster);
+                    candidates.push_back(std::move(c));
+                }
+            return added;
+        }
+
         std::map<std::string, std::size_t> clustersLeftByReason(const FrontierResult &frontiers,
                                                                 const OccupancyGrid &grid, const DistanceField &field,
                                                                 const Position &robot, double radius,

@@ -338,6 +338,21 @@ namespace srm
                     context.candidates =
                         frontierCandidates(frontiers, *source, position(), false, filter, book, maps.semantic(), g);
                 }
+                std::vector<bool> searched(fallbacks.size(), false);  // fallbacks[k] has computed its distances
+                for (std::size_t k = 0; k < level; ++k)
+                    searched[k] = true;
+                // Clusters the run's planner has no goal for (a frontier cell its road map cannot be joined to) are
+                // offered by the grid at the planning clearance, so that they are cleared when near, not fetched at
+                // the end. completion: cluster -> the fallback that offered it.
+                std::map<std::size_t, std::size_t> completion;
+                if (!context.candidates.empty() && level == 0 && !fallbacks.empty() &&
+                    fallbacks.front()->name() == "grid")
+                {
+                    for (const std::size_t cluster : completeCandidates(context.candidates, frontiers, *fallbacks.front(),
+                                                                        position(), filter, book, maps.semantic(), g))
+                        completion[cluster] = 0;
+                    searched[0] = !completion.empty();  // it has searched then (when it added none, it may have too)
+                }
                 result.metrics.clustersBlocked = book.blockedClusters();
                 rec.candidates = context.candidates.size();
                 rec.candidatesFrom = source->name();
@@ -352,9 +367,6 @@ namespace srm
                 context.distanceBetween = source->distanceBetween();
                 std::map<std::size_t, std::optional<std::vector<Position>>> raw, planned;
                 std::map<std::size_t, std::string> plannedBy;
-                std::vector<bool> searched(fallbacks.size(), false);  // fallbacks[k] has computed its distances
-                for (std::size_t k = 0; k < level; ++k)
-                    searched[k] = true;
                 auto ensureDistances = [&](std::size_t k)
                 {
                     if (!searched[k])
@@ -373,12 +385,18 @@ namespace srm
                     const GoalBook::Entry *known = book.find(c.position);
                     const bool recover = known && known->recovering && level < fallbacks.size();
                     PlannerBackend *planner = recover ? fallbacks.back().get() : source;
+                    std::size_t next = recover ? fallbacks.size() : level;  // the first fallback to try after it
+                    if (const auto it = completion.find(c.cluster); !recover && it != completion.end())
+                    {
+                        planner = fallbacks[it->second].get();
+                        next = it->second + 1;
+                    }
                     if (recover)
                         ensureDistances(fallbacks.size() - 1);
                     auto p = planner->plan(position(), c);
                     std::string by = planner->name();
                     // When it fails, the later fallbacks plan to the same goal.
-                    for (std::size_t k = recover ? fallbacks.size() : level; !p && k < fallbacks.size(); ++k)
+                    for (std::size_t k = next; !p && k < fallbacks.size(); ++k)
                     {
                         ensureDistances(k);
                         p = fallbacks[k]->plan(position(), c);
@@ -413,6 +431,11 @@ namespace srm
                 const planners::TargetCandidate &target = context.candidates.at(decision.index);
                 rec.reason = decision.reason;
                 rec.goal = target.position;
+                if (const auto it = completion.find(target.cluster); it != completion.end())
+                {
+                    rec.candidatesFrom = fallbacks[it->second]->name();
+                    ++result.metrics.fallbackDecisions;
+                }
                 const auto &p = planFor(target);
                 rec.plannedBy = plannedBy[target.cluster];
                 rec.decisionTime = seconds(tc) - planningTime - optimizationTime;

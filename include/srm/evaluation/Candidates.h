@@ -35,6 +35,15 @@ namespace srm
                                                                   GoalBook &book, const SemanticMap &semantic,
                                                                   const GridGeometry &geometry);
 
+        /** \brief Complete \a candidates with \a fallback's: the clusters of \a frontiers that no candidate covers (the
+            run's planner found them no goal, e.g. a frontier cell its road map cannot be joined to) get
+            \a fallback's goal, when it has one (frontierCandidates() with \a fallback, distances not relaxed).
+            \return the clusters added, in the order appended; none (and no search) when every cluster is covered. */
+        std::vector<std::size_t> completeCandidates(std::vector<planners::TargetCandidate> &candidates,
+                                                    const FrontierResult &frontiers, PlannerBackend &fallback,
+                                                    const Position &robot, const GoalFilter &filter, GoalBook &book,
+                                                    const SemanticMap &semantic, const GridGeometry &geometry);
+
         /** \brief Why each frontier cluster of \a frontiers is left when no backend offers a candidate, counted by
             reason: "unreachable" (no cell of it reached by a grid search from \a robot over the cells that are not
             Occupied, Unknown counted as free, where the robot fits with \a radius by \a field), "unobservable"

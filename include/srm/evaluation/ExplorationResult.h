@@ -45,8 +45,10 @@ namespace srm
             std::size_t candidates{0}; ///< candidates offered to the strategy
             std::size_t clusters{0};   ///< frontier clusters detected
             std::string reason;        ///< the strategy's reason
-            /** \brief The backend whose goals the candidates were (PlannerBackend::name(): the run's planner, or a
-                fallback, "grid" or "grid-recovery", when it offered none). */
+            /** \brief The backend whose goal the chosen candidate was (PlannerBackend::name()): the run's planner, or
+                a fallback, "grid" or "grid-recovery", when it offered no candidate at all, or "grid" when the run's
+                planner had no goal for the chosen cluster (the grid at the planning clearance completes its
+                candidates). */
             std::string candidatesFrom;
             /** \brief The backend that planned the path (a fallback when the first failed); empty without a path. */
             std::string plannedBy;

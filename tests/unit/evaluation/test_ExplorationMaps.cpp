@@ -170,3 +170,94 @@ TEST(Candidates, ClustersLeftSayWhyAndABlacklistedOneIsNotExplored)
     EXPECT_EQ(closed.reasons(book), (Reasons{{"unreachable", 1}}));
     EXPECT_TRUE(nothingLeftToExplore(closed.reasons(book)));
 }
+
+namespace
+{
+    /** A backend that has a goal (at the cluster's centroid, at a fixed distance) only for the clusters listed. */
+    class ListedClusters final : public PlannerBackend
+    {
+    public:
+        ListedClusters(std::string name, std::vector<std::size_t> clusters, double distance)
+          : name_(std::move(name)), clusters_(std::move(clusters)), distance_(distance)
+        {
+        }
+        std::string name() const override
+        {
+            return name_;
+        }
+        bool computeDistances(const Position &, bool) override
+        {
+            ++searches;
+            return true;
+        }
+        GoalChoice goalFor(const FrontierCluster &cluster, const GoalFilter &) override
+        {
+            GoalChoice choice;
+            for (const std::size_t i : clusters_)
+                if (cluster.centroid.isApprox(centroids.at(i)))
+                {
+                    planners::TargetCandidate c;
+                    c.position = cluster.centroid;
+                    c.distance = distance_;
+                    choice.goal = c;
+                }
+            return choice;
+        }
+        std::optional<std::vector<Position>> plan(const Position &, const planners::TargetCandidate &) override
+        {
+            return std::nullopt;
+        }
+        bool failureIsFinal() const override
+        {
+            return false;
+        }
+
+        std::vector<Position> centroids;
+        int searches{0};
+
+    private:
+        std::string name_;
+        std::vector<std::size_t> clusters_;
+        double distance_;
+    };
+}  // namespace
+
+TEST(Candidates, TheGridCompletesTheClustersTheRunsPlannerHasNoGoalFor)
+{
+    GridGeometry g;
+    g.resolution = 0.1;
+    g.width = 40;
+    g.height = 40;
+    FrontierResult frontiers;
+    std::vector<Position> centroids;
+    for (int k = 0; k < 3; ++k)
+    {
+        FrontierCluster c;
+        c.cells = {Index(5 + 10 * k, 5), Index(5 + 10 * k, 6)};
+        c.centroid = g.cellCenter(Index(5 + 10 * k, 5));
+        centroids.push_back(c.centroid);
+        frontiers.clusters.push_back(c);
+    }
+    GoalBook book(g, 0.3);
+    SemanticMap semantic(std::make_unique<GeometricLabeller>());
+    GoalFilter filter;
+    ListedClusters primary("srm", {0, 2}, 1.0), grid("grid", {0, 1, 2}, 2.0);
+    primary.centroids = grid.centroids = centroids;
+
+    std::vector<planners::TargetCandidate> candidates =
+        frontierCandidates(frontiers, primary, Position(0.1, 0.1), false, filter, book, semantic, g);
+    ASSERT_EQ(candidates.size(), 2u);
+    // Cluster 1 has no goal on the run's planner: the grid offers it; clusters 0 and 2 keep the planner's goals.
+    EXPECT_EQ(completeCandidates(candidates, frontiers, grid, Position(0.1, 0.1), filter, book, semantic, g),
+              (std::vector<std::size_t>{1}));
+    ASSERT_EQ(candidates.size(), 3u);
+    EXPECT_EQ(candidates[2].cluster, 1u);
+    EXPECT_DOUBLE_EQ(candidates[2].distance, 2.0);
+    EXPECT_DOUBLE_EQ(candidates[0].distance, 1.0);
+    EXPECT_DOUBLE_EQ(candidates[1].distance, 1.0);
+    EXPECT_EQ(grid.searches, 1);
+
+    // Every cluster covered: nothing added, and no search.
+    EXPECT_TRUE(completeCandidates(candidates, frontiers, grid, Position(0.1, 0.1), filter, book, semantic, g).empty());
+    EXPECT_EQ(grid.searches, 1);
+}

@@ -80,6 +80,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "srm/detail/Format.h"
 #include "srm/evaluation/EmbeddedMaps.h"
 #include "srm/evaluation/PlanningProblems.h"
 
@@ -92,14 +93,7 @@ namespace srm::benchmarks::omplbench
 {
     namespace
     {
-        /** \brief Known names joined by ", ". */
-        std::string joined(const std::vector<std::string> &names)
-        {
-            std::string out;
-            for (const auto &n : names)
-                out += (out.empty() ? "" : ", ") + n;
-            return out;
-        }
+        using srm::detail::joinNames;
 
         /** \brief CLI11 check of a planner name: one of ALL_PLANNERS. */
         const CLI::Validator plannerName(
@@ -107,7 +101,7 @@ namespace srm::benchmarks::omplbench
             {
                 if (std::find(ALL_PLANNERS.begin(), ALL_PLANNERS.end(), p) != ALL_PLANNERS.end())
                     return std::string();
-                return "unknown planner '" + p + "' (known: " + joined(ALL_PLANNERS) + ")";
+                return "unknown planner '" + p + "' (known: " + joinNames(ALL_PLANNERS) + ")";
             },
             "PLANNER");
 
@@ -174,7 +168,7 @@ namespace srm::benchmarks::omplbench
             ->transform(finiteNumber(0.0))
             ->capture_default_str()
             ->group(both);
-        app.add_option("--planners", opt.planners, "Planners, a subset of " + joined(ALL_PLANNERS))
+        app.add_option("--planners", opt.planners, "Planners, a subset of " + joinNames(ALL_PLANNERS))
             ->delimiter(',')
             ->check(plannerName)
             ->capture_default_str()

@@ -2,6 +2,7 @@
  * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
  *********************************************************************/
 
+#include "srm/detail/Format.h"
 #include "srm/evaluation/EmbeddedMaps.h"
 
 #include <algorithm>
@@ -41,10 +42,8 @@ namespace srm::evaluation
         {
             if (const auto *f = findFile(name))
                 return *f;
-            std::string known;
-            for (const auto &n : embeddedMapNames())
-                known += (known.empty() ? "" : ", ") + n;
-            throw InvalidArgument("unknown embedded map '" + name + "' (known maps: " + known + ")");
+            throw InvalidArgument("unknown embedded map '" + name + "' (known maps: " +
+                                  srm::detail::joinNames(embeddedMapNames()) + ")");
         }
     }  // namespace
 

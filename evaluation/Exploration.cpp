@@ -386,10 +386,10 @@ namespace srm
                     const bool recover = known && known->recovering && level < fallbacks.size();
                     PlannerBackend *planner = recover ? fallbacks.back().get() : source;
                     std::size_t next = recover ? fallbacks.size() : level;  // the first fallback to try after it
-                    if (const auto it = completion.find(c.cluster); !recover && it != completion.end())
+                    if (const auto offered = completion.find(c.cluster); !recover && offered != completion.end())
                     {
-                        planner = fallbacks[it->second].get();
-                        next = it->second + 1;
+                        planner = fallbacks[offered->second].get();
+                        next = offered->second + 1;
                     }
                     if (recover)
                         ensureDistances(fallbacks.size() - 1);

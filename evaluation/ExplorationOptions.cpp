@@ -75,13 +75,8 @@ namespace srm
                 throw InvalidArgument("ExplorationOptions.maxDecisions must be >= 1, got 0");
             const std::vector<std::string> planners = plannerBackendNames();
             if (!planner.empty() && std::find(planners.begin(), planners.end(), planner) == planners.end())
-            {
-                std::string known;
-                for (const std::string &n : planners)
-                    known += (known.empty() ? "" : ", ") + n;
-                throw InvalidArgument("ExplorationOptions.planner: unknown planner '" + planner + "' (known: " + known +
-                                      ")");
-            }
+                throw InvalidArgument("ExplorationOptions.planner: unknown planner '" + planner + "' (known: " +
+                                      srm::detail::joinNames(planners) + ")");
             if (!labeller.empty() && labeller != "ground-truth" && labeller != "geometric")
                 throw InvalidArgument("ExplorationOptions.labeller: unknown labeller '" + labeller +
                                       "' (known: ground-truth, geometric)");

@@ -5,6 +5,7 @@
 // The planner backends of the exploration loop that measure on the grid (GridBackend, SamplingBackend), the table
 // of OMPL sampling planners, and the factory. RoadMapBackend is in RoadMapBackend.cpp.
 
+#include "srm/detail/Format.h"
 #include "srm/evaluation/PlannerBackend.h"
 
 #include <algorithm>
@@ -80,13 +81,6 @@ namespace srm
                 clearance). */
             constexpr double kTightCellCost = 4.0;
 
-            std::string joined(const std::vector<std::string> &names)
-            {
-                std::string out;
-                for (const std::string &n : names)
-                    out += (out.empty() ? "" : ", ") + n;
-                return out;
-            }
         }  // namespace
 
         // ---- GridBackend -----------------------------------------------------------------------------------------
@@ -217,7 +211,7 @@ namespace srm
         {
             if (!findSamplingPlanner(planner))
                 throw InvalidArgument("SamplingBackend: unknown OMPL planner '" + planner +
-                                      "' (known: " + joined(samplingPlannerNames()) + ")");
+                                      "' (known: " + srm::detail::joinNames(samplingPlannerNames()) + ")");
         }
 
         std::string SamplingBackend::name() const
@@ -266,7 +260,7 @@ namespace srm
                 return std::make_unique<GridBackend>(context);
             if (findSamplingPlanner(name))
                 return std::make_unique<SamplingBackend>(context, name, options);
-            throw InvalidArgument("unknown planner '" + name + "' (known: " + joined(plannerBackendNames()) + ")");
+            throw InvalidArgument("unknown planner '" + name + "' (known: " + srm::detail::joinNames(plannerBackendNames()) + ")");
         }
     }  // namespace evaluation
 }  // namespace srm

@@ -2,6 +2,7 @@
  * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
  *********************************************************************/
 
+#include "srm/detail/Format.h"
 #include "srm/evaluation/PlanningProblems.h"
 
 #include <algorithm>
@@ -409,9 +410,7 @@ namespace srm::evaluation
             const MapFile map = loadMap(options.realMapsDir + "/" + name + ".yaml");
             return makeMapFileProblem(name, map, options);
         }
-        std::string known;
-        for (const auto &n : builtInProblemNames())
-            known += (known.empty() ? "" : ", ") + n;
+        std::string known = srm::detail::joinNames(builtInProblemNames());
         for (const auto &n : real)
             known += ", " + n;
         throw InvalidArgument("makePlanningProblem: unknown problem '" + name + "' (known: " + known + ")");

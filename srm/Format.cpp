@@ -34,5 +34,13 @@ namespace srm
             if (!ok)
                 throw InvalidArgument(what + " = " + formatNumber(value) + " must be " + range);
         }
+
+        std::string joinNames(const std::vector<std::string> &names)
+        {
+            std::string out;
+            for (const std::string &n : names)
+                out += (out.empty() ? "" : ", ") + n;
+            return out;
+        }
     }  // namespace detail
 }  // namespace srm

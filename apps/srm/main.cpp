@@ -23,6 +23,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "srm/detail/Format.h"
 #include "srm/Exceptions.h"
 #include "srm/MapIO.h"
 #include "srm/Types.h"
@@ -134,13 +135,9 @@ namespace
             return ev::World(r.map, r.labels, o.map, r.start);
         }
         if (o.map.size() < 5 || (o.map.substr(o.map.size() - 5) != ".yaml" && o.map.substr(o.map.size() - 4) != ".yml"))
-        {
-            std::string known;
-            for (const auto &n : ev::embeddedMapNames())
-                known += (known.empty() ? "" : ", ") + n;
-            throw srm::InvalidArgument("--map: '" + o.map + "' is neither an embedded map (" + known +
+            throw srm::InvalidArgument("--map: '" + o.map + "' is neither an embedded map (" +
+                                       srm::detail::joinNames(ev::embeddedMapNames()) +
                                        "), a tiling of one (tiled:MAP:CxR) nor a map_server .yaml file");
-        }
         return ev::World::load(o.map, o.labels);
     }
 

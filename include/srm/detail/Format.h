@@ -6,6 +6,7 @@
 #define SRM_DETAIL_FORMAT_H
 
 #include <string>
+#include <vector>
 
 namespace srm
 {
@@ -18,6 +19,9 @@ namespace srm
         /** \brief Unless \a ok: throw InvalidArgument "<what> = <value> must be <range>" (the options' validate()
             methods name the field, its value and the rule). */
         void require(bool ok, const std::string &what, double value, const char *range);
+
+        /** \brief \a names joined by ", " (the "known: ..." lists of error messages). */
+        std::string joinNames(const std::vector<std::string> &names);
     }  // namespace detail
 }  // namespace srm
 

@@ -243,6 +243,20 @@ namespace srm
                                          static_cast<double>(clampMax_));
             return binaryEntropy(p) - p * binaryEntropy(probability(lh)) - (1.0 - p) * binaryEntropy(probability(lm));
         };
+        // Most cells a ray crosses are unknown (log-odds exactly 0) or clamped at a bound: their reductions are
+        // computed once per call (the same arithmetic, so the same result to the bit).
+        const double reductionUnknown = expectedReduction(0.0F), reductionMin = expectedReduction(clampMin_),
+                     reductionMax = expectedReduction(clampMax_);
+        const auto reduction = [&](float l)
+        {
+            if (l == 0.0F)
+                return reductionUnknown;
+            if (l == clampMin_)
+                return reductionMin;
+            if (l == clampMax_)
+                return reductionMax;
+            return expectedReduction(l);
+        };
         const std::uint32_t s = nextStamp();
         const bool fullCircle = rays.fov >= 2.0 * M_PI - 1e-12;
         const double step = fullCircle ? rays.fov / rays.beams : (rays.beams > 1 ? rays.fov / (rays.beams - 1) : 0.0);
@@ -257,7 +271,7 @@ namespace srm
                 if (stamp_[i] != s)
                 {
                     stamp_[i] = s;
-                    const double r = expectedReduction(logOdds_[i]);
+                    const double r = reduction(logOdds_[i]);
                     gain += rays.clampNegative ? std::max(0.0, r) : r;
                 }
                 return state_[i] != static_cast<std::uint8_t>(CellState::Occupied);

@@ -86,26 +86,31 @@ namespace srm::evaluation
         double robotRadius{0.2};
         /** \brief Sensor range [m], > 0 and finite: a ray sees the cells it crosses up to this distance. */
         double sensorRange{8.0};
-        /** \brief Number of rays of a viewpoint's visibility, over the full circle, >= 1; 0 (the default) for
-            automatic: ceil(2 pi sensorRange / resolution), so that neighbouring rays are at most one cell apart at
-            full range (1006 rays for 8 m at 0.05 m/cell). A fixed count leaves unseen cells between the rays far out
-            (360 rays, 1 degree, resolve every 0.05 m cell only up to about 2.9 m), which the set cover then chases
-            with spurious extra viewpoints. */
+        /** \brief Number of rays of a view, over the full circle, >= 1; 0 (the default) for automatic:
+            ceil(2 pi sensorRange / resolution) (at least 8), so that neighbouring rays are at most one cell apart at
+            full range (1006 rays for 8 m at 0.05 m/cell). A fixed count leaves unseen cells between the rays far
+            out (360 rays, 1 degree, resolve every 0.05 m cell only up to about 2.9 m); along a path the views of
+            neighbouring cells fill most of those gaps. */
         int beams{0};
         /** \brief Spacing of the candidate viewpoints [m], > 0 and finite: the grid is cut into square blocks of
-            round(spacing / resolution) cells (at least one) and each block holding a reachable placement gives
-            one candidate, its reachable placement nearest the block's centre. */
+            round(spacing / resolution) cells (at least one) and each block holding a drivable cell (see
+            computeOracleTour()) gives one candidate, its drivable cell nearest the block's centre. */
         double viewpointSpacing{0.5};
-        /** \brief Fraction of the reachable free cells (reachableFreeCells()) the viewpoints must see together,
-            in (0, 1]. */
+        /** \brief Fraction of the *visible* reachable free cells the path must see, in (0, 1]: of
+            OracleResult::visibleCells, the cells the start and the candidate viewpoints could see together (on
+            the embedded maps all the reachable free cells; on willow-full-0.05 98.7 % of them, as free cells
+            of its SLAM map stick out through gaps in the walls where no view reaches them). */
         double coverageTarget{0.99};
-        /** \brief Also compute OracleResult::path (one more bounded Dijkstra per tour leg). */
+        /** \brief Return OracleResult::path (it is computed in any case). */
         bool computePath{true};
+        /** \brief Rounds of local search after the construction, >= 0 (0 keeps the constructed tour); it stops
+            earlier when a round changes nothing (usually after 3 to 8 rounds). */
+        int improvementRounds{20};
 
         /** \brief Options with the range and number of beams of a laser (its field of view is ignored: the oracle
-            sees the full circle at every viewpoint, see computeOracleTour()) and the other fields default. A laser's
-            720 beams leave cells between the rays beyond about 5.7 m at 0.05 m/cell; set beams = 0 afterwards for the
-            automatic count. */
+            sees the full circle from every cell of its path, see computeOracleTour()) and the other fields
+            default. A laser's 720 beams leave cells between the rays beyond about 5.7 m at 0.05 m/cell; set
+            beams = 0 afterwards for the automatic count. */
         static OracleOptions fromLaser(const LaserConfig &laser, double robotRadius = 0.2);
 
         /** \brief Check every field.
@@ -116,70 +121,103 @@ namespace srm::evaluation
     /** \brief Result of computeOracleTour(). */
     struct OracleResult
     {
-        /** \brief The tour in visiting order [m]: element 0 is the start, then the chosen viewpoints (cell
-            centres). The number of chosen viewpoints is viewpoints.size() - 1. */
+        /** \brief The tour's nodes in visiting order [m]: element 0 is the start, then the viewpoints (cell
+            centres), each a corner of path. The number of viewpoints is viewpoints.size() - 1. */
         std::vector<Position> viewpoints;
         /** \brief Cells of viewpoints (element 0 the start's cell). */
         std::vector<Index> viewpointCells;
-        /** \brief Length of the open tour [m]: the sum of the grid path distances (gridPathDistances()) between
-            consecutive viewpoints; 0 when the start sees enough alone. */
+        /** \brief Length of path [m] (the polyline's length, also when OracleOptions::computePath is off); 0 when
+            the start sees enough alone. */
         double tourLength{0.0};
-        /** \brief The tour as a polyline through cell centres along the grid paths [m] (empty unless
-            OracleOptions::computePath); starts at the start's cell centre. */
+        /** \brief The tour as a polyline [m] (empty unless OracleOptions::computePath): from the start's cell
+            centre through cell centres, each segment a straight line over drivable cells (every cell
+            traverseSegment() visits along it, either way round, is one). */
         std::vector<Position> path;
-        /** \brief Fraction of the reachable free cells seen from all viewpoints together, in [0, 1]. It falls
-            short of the target only when no candidate sees any further cell. */
+        /** \brief Fraction of the reachable free cells the path sees (seenCells / reachableCells), in [0, 1]. */
         double coverage{0.0};
-        /** \brief Per cell: 1 when it is a reachable free cell seen from some viewpoint, else 0 (row-major). */
+        /** \brief Per cell: 1 when it is a reachable free cell seen from the path, else 0 (row-major). */
         std::vector<std::uint8_t> seen;
-        /** \brief Number of reachable free cells (the coverage denominator) and of those seen. */
+        /** \brief Number of reachable free cells (the coverage denominator, as in DESIGN.md section 5), of those
+            seen, and of those the start and the candidate viewpoints could see together (the base of
+            OracleOptions::coverageTarget). */
         std::size_t reachableCells{0};
         std::size_t seenCells{0};
+        std::size_t visibleCells{0};
         /** \brief Reachable free area [m^2] (reachableFreeArea()). */
         double reachableArea{0.0};
-        /** \brief Number of candidate viewpoints the set cover chose from. */
+        /** \brief Number of candidate viewpoints. */
         std::size_t candidates{0};
-        /** \brief Viewpoints the greedy cover chose and the pruning dropped again (see computeOracleTour()). */
+        /** \brief Viewpoints the construction inserted, and the length of its tour [m] (before the local search;
+            tourLength is never longer). */
+        std::size_t constructedViewpoints{0};
+        double constructedLength{0.0};
+        /** \brief Local search: rounds run, viewpoints dropped, viewpoints moved along a leg, 2-opt and or-opt
+            moves applied. */
+        std::size_t rounds{0};
         std::size_t prunedViewpoints{0};
-        /** \brief 2-opt moves applied after the nearest-neighbour construction. */
+        std::size_t movedViewpoints{0};
         std::size_t twoOptMoves{0};
+        std::size_t orOptMoves{0};
+        /** \brief Number of views cast from cell centres (each cell's view is cast once and cached, unless the
+            cache overflows its 64 MB). */
+        std::size_t viewsCast{0};
         /** \brief Wall-clock time of the computation [s]. */
         double seconds{0.0};
     };
 
-    /** \brief The oracle tour: an approximate lower-bound *reference* for the path length of an exploration, from
-        a planner that knows the whole map: a short open tour of viewpoints that together see the reachable free
-        space. Report exploration path lengths as a ratio to its tourLength.
+    /** \brief The oracle tour: a full-knowledge *reference* for the path length of an exploration, from a planner
+        that knows the whole map and senses while it drives: a short open path from the start from which the
+        robot sees OracleOptions::coverageTarget of the free space it could see at all. Report exploration path
+        lengths as a ratio to its tourLength.
+
+        @par The model
+        - Full knowledge of the map, a disc robot of OracleOptions::robotRadius. The robot drives on *drivable*
+          cells: the reachablePlacementCells() that GridSearch's moves reach from the start's cell (8-neighbour
+          steps, a diagonal one only when both cells beside it are placements: no corner cutting).
+        - The path is a polyline through drivable cell centres; a segment may join two of them when every cell
+          traverseSegment() visits along it (either way round) is drivable.
+        - Sensing along the path: from the centre of every cell the path passes through (every cell
+          traverseSegment() visits along a segment, either way round) the robot sees the full circle:
+          OracleOptions::beams rays, evenly spaced, the first along +x, up to OracleOptions::sensorRange, each
+          stopping at the first obstacle cell (as Laser::castRay); a ray sees the reachable free cells
+          (reachableFreeCells()) it crosses. The start's own view is cast from \a start itself.
+        - Coverage: seenCells / reachableCells, as an exploration's (DESIGN.md section 5). The target is
+          OracleOptions::coverageTarget of OracleResult::visibleCells: cells no candidate viewpoint sees are not
+          demanded (if the construction still cannot reach the target, the local search keeps what it reached).
 
         @par Short description
-        (a) Candidates: one reachable placement per block of OracleOptions::viewpointSpacing. The visibility of
-        a viewpoint is the set of reachable free cells (reachableFreeCells()) crossed by its rays (full circle,
-        evenly spaced, the first along +x, OracleOptions::beams of them) up to OracleOptions::sensorRange, each
-        ray stopping at the first obstacle cell (as Laser::castRay).
-        (b) Greedy set cover: the start's own view (cast from \a start itself) counts first; then repeatedly the
-        candidate seeing the most cells not yet seen (ties: the lower candidate index; lazy evaluation, same result
-        as plain greedy) until OracleOptions::coverageTarget of the reachable free cells are seen or no candidate
-        adds any. Then, latest choice first, a chosen viewpoint is dropped when the others and the start still see
-        the target fraction without it.
-        (c) An open tour from the start's cell over the chosen viewpoints (not returning), with grid path
-        distances (gridPathDistances() over reachablePlacementCells(); one Dijkstra per tour node, stopped once
-        the nodes after it are settled): nearest-neighbour construction, then 2-opt (improveTourTwoOpt()).
-        Everything runs at the world's own resolution, single-threaded: about 1 to 1.5 s for an embedded map at
-        0.05 m/cell, 0.3 to 0.5 s at 0.1 m/cell, mostly the visibility of the candidates.
+        (a) Candidates: one drivable cell per block of OracleOptions::viewpointSpacing, with its view.
+        (b) Construction: starting from the start alone, repeatedly the candidate with the most unseen cells in its
+        own view per metre of detour (2 x its grid distance to the path so far, plus a fixed 2 m) is inserted into
+        the tour, splitting the leg that passes nearest to it or appended at the end, whichever lengthens the tour
+        less, until the path (its legs' views included) sees the target.
+        (c) Legs: the grid path between two nodes (GridSearch over the drivable cells), shortened by line of sight
+        (string pulling: from each corner the farthest path cell in sight, then corners whose neighbours see each
+        other are dropped), so leg lengths are close to Euclidean shortest paths.
+        (d) Local search, in rounds until nothing changes (at most OracleOptions::improvementRounds): drop a
+        viewpoint (its predecessor goes straight to its successor); 2-opt (reverse a run of nodes) and or-opt
+        (move a run of up to three nodes elsewhere, either way round) towards nearby nodes; and, once those
+        settle, move a viewpoint along one of its legs towards its predecessor or successor (bisection over the
+        leg's cells, a move must save a cell length). A move is kept only when the tour gets shorter and the path
+        still sees the target. Coverage is kept incrementally: per cell, how many legs (and the start) see it;
+        a leg's view (the union of its cells' views) is computed once, each cell's view is cast once (cached as
+        runs of cells) by a prefix tree of the rays.
+        Everything runs at the world's own resolution, single-threaded: at 0.05 m/cell with the laser's 720 beams
+        0.5 to 1.5 s for an embedded map, 0.5 to 7 s for the real maps of /work/shared/maps/real (about 18 s for
+        willow-full-0.05).
 
         @par What it is, and what it is not
         A full-knowledge reference, neither exact nor a proven bound:
-        - greedy set cover and nearest neighbour + 2-opt are heuristics, so the tour is not the shortest such
-          tour; the true optimum of this model is lower;
-        - 8-connected grid distances overestimate the Euclidean shortest path (by up to about 8 %);
-        - the viewpoints are places where the robot stops to look all around; a robot that senses while moving,
-          as in the paper, need not reach them (it sees an office from its door on the way past), so the real
-          minimum exploration path can be lower still;
-        - it assumes full knowledge and a 360 degree view at every viewpoint, and ignores rotations, the laser's
-          minimum range and field of view, and the last (1 - coverageTarget) of the free space.
-        So a strategy's ratio to it is a measure of how far from an informed tour it is, usually above 1, and a
-        ratio slightly below 1 is possible and not a bug. The result also depends a little on the resolution
-        and the options (e.g. map3: 101.6 m at 0.1 m/cell, 99.5 m at 0.05 m/cell): compare ratios at one setting.
+        - the construction and the local search are heuristics, so the path is not the shortest one of this model;
+          the true optimum is lower;
+        - strings pulled through cell centres are a little longer than Euclidean shortest paths;
+        - it assumes full knowledge and a 360 degree view up to the laser's range at every cell of the path, and
+          ignores rotations, the laser's minimum range and field of view, the robot's clearance margins and the
+          last (1 - coverageTarget) of the visible free space (an exploration usually sees 99.8 % of it).
+        It is meant to be at least as short as what an exploration strategy drives (on every map of the project
+        it is well below the best strategy so far), so a strategy's ratio to it measures how far from an informed
+        tour it is; a ratio below 1 is not impossible (the target leaves out 1 %) but would deserve a look. The
+        result also depends a little on the resolution and the options: compare ratios at one setting.
 
         @throw InvalidArgument when \a options are invalid (OracleOptions::validate()), \a start is outside the
         grid or the robot does not fit there (reachablePlacementCells()); the message names the value. */

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -18,6 +19,7 @@
 
 #include "srm/Exceptions.h"
 #include "srm/MapIO.h"
+#include "srm/RayTracing.h"
 #include "srm/evaluation/EmbeddedMaps.h"
 #include "srm/evaluation/Oracle.h"
 #include "srm/evaluation/Render.h"
@@ -119,24 +121,50 @@ namespace
         return l;
     }
 
-    /** The path is a chain of 8-neighbour steps over reachable placements whose length is the tour length. */
+    /** Every cell traverseSegment() visits along a segment, either way round. */
+    void segmentCells(const GridGeometry &g, const Position &a, const Position &b,
+                      const std::function<void(const Index &)> &visit)
+    {
+        const auto f = [&](const Index &c, double, double)
+        {
+            visit(c);
+            return true;
+        };
+        srm::traverseSegment(g, a, b, f);
+        srm::traverseSegment(g, b, a, f);
+    }
+
+    /** The path is a polyline from the start's cell centre over reachable placements (checked for every cell the
+        traversal visits and at sample points every resolution / 20), its length is the tour length, and the
+        viewpoints are corners of it, in order. */
     void expectValidPath(const World &world, const Position &start, const OracleResult &r, double robotRadius)
     {
         const GridGeometry &g = world.geometry();
         const auto placements = reachablePlacementCells(world, start, robotRadius);
         ASSERT_FALSE(r.path.empty());
+        EXPECT_EQ(r.path.front(), g.cellCenter(*g.worldToCell(start)));
+        std::size_t bad = 0;
         for (std::size_t i = 0; i < r.path.size(); ++i)
         {
             const auto cell = g.worldToCell(r.path[i]);
             ASSERT_TRUE(cell.has_value());
             EXPECT_EQ(placements[g.linear(*cell)], 1) << "path point " << i;
-            if (i > 0)
+            EXPECT_NEAR((r.path[i] - g.cellCenter(*cell)).norm(), 0.0, 1e-9) << "path point " << i;
+            if (i == 0)
+                continue;
+            segmentCells(g, r.path[i - 1], r.path[i],
+                         [&](const Index &c) { bad += placements[g.linear(c)] == 1 ? 0 : 1; });
+            const double length = (r.path[i] - r.path[i - 1]).norm();
+            const int samples = static_cast<int>(std::ceil(20.0 * length / g.resolution));
+            for (int k = 0; k <= samples; ++k)
             {
-                EXPECT_LE((r.path[i] - r.path[i - 1]).norm(), std::sqrt(2.0) * g.resolution + 1e-9);
+                const Position p = r.path[i - 1] + (r.path[i] - r.path[i - 1]) * (static_cast<double>(k) / samples);
+                const auto c = g.worldToCell(p);
+                bad += c && placements[g.linear(*c)] == 1 ? 0 : 1;
             }
         }
+        EXPECT_EQ(bad, 0u) << "path samples or cells outside the reachable placements";
         EXPECT_NEAR(polylineLength(r.path), r.tourLength, 1e-6);
-        // Every viewpoint lies on the path, in order.
         std::size_t k = 0;
         for (std::size_t v = 1; v < r.viewpointCells.size(); ++v)
         {
@@ -145,6 +173,69 @@ namespace
                 ++k;
             EXPECT_LT(k, r.path.size()) << "viewpoint " << v << " not on the path in order";
         }
+    }
+
+    /** Brute force: the reachable free cells seen from the centre of every cell the path passes through and from
+        the start, each view cast ray by ray with traverseSegment() (Oracle.h's model). */
+    std::vector<std::uint8_t> seenAlongPath(const World &world, const Position &start, const OracleResult &r,
+                                            const OracleOptions &o)
+    {
+        const GridGeometry &g = world.geometry();
+        const auto reachable = reachableFreeCells(world, start, o.robotRadius);
+        const int beams =
+            o.beams > 0 ? o.beams : std::max(8, static_cast<int>(std::ceil(2.0 * M_PI * o.sensorRange / g.resolution)));
+        std::vector<std::uint8_t> seen(g.cellCount(), 0);
+        const auto cast = [&](const Position &origin)
+        {
+            for (int b = 0; b < beams; ++b)
+            {
+                const double a = 2.0 * M_PI / beams * b;
+                srm::traverseSegment(g, origin, origin + o.sensorRange * Position(std::cos(a), std::sin(a)),
+                                     [&](const Index &c, double, double)
+                                     {
+                                         if (world.isObstacle(c))
+                                             return false;
+                                         if (reachable[g.linear(c)] != 0)
+                                             seen[g.linear(c)] = 1;
+                                         return true;
+                                     });
+            }
+        };
+        cast(start);
+        std::vector<std::uint8_t> onPath(g.cellCount(), 0);
+        onPath[g.linear(*g.worldToCell(r.path.front()))] = 1;
+        for (std::size_t i = 1; i < r.path.size(); ++i)
+            segmentCells(g, r.path[i - 1], r.path[i], [&](const Index &c) { onPath[g.linear(c)] = 1; });
+        for (std::size_t i = 0; i < onPath.size(); ++i)
+            if (onPath[i] != 0)
+                cast(g.cellCenter(g.fromLinear(i)));
+        return seen;
+    }
+
+    /** The result's coverage equals the brute-force one and meets the target. */
+    void expectCoverageAlongPath(const World &world, const Position &start, const OracleResult &r,
+                                 const OracleOptions &o)
+    {
+        ASSERT_FALSE(r.path.empty());
+        const auto seen = seenAlongPath(world, start, r, o);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < seen.size(); ++i)
+            differ += seen[i] == r.seen[i] ? 0 : 1;
+        EXPECT_EQ(differ, 0u) << "cells where the result's seen differs from the brute-force recomputation";
+        EXPECT_EQ(count(seen), r.seenCells);
+        EXPECT_DOUBLE_EQ(r.coverage, static_cast<double>(r.seenCells) / static_cast<double>(r.reachableCells));
+        EXPECT_GE(static_cast<double>(r.seenCells), o.coverageTarget * static_cast<double>(r.visibleCells) - 1e-9);
+        EXPECT_LE(r.visibleCells, r.reachableCells);
+    }
+
+    /** A corridor 30 m x 1 m with 1 m x 1 m niches on its north side every 4 m, at 0.05 m. */
+    World nicheCorridorWorld()
+    {
+        MapFile m = wallMap(32.0, 4.0, 0.05);
+        carve(m, 0.5, 1.0, 30.5, 2.0);
+        for (double x = 2.0; x < 30.0; x += 4.0)
+            carve(m, x, 1.9, x + 1.0, 3.0);
+        return World(m);
     }
 }  // namespace
 
@@ -429,34 +520,156 @@ TEST(Oracle, TwoRoomsJoinedByACorridor)
     ASSERT_GE(r.viewpoints.size(), 2u);
     EXPECT_GE(r.coverage, 0.99);
     EXPECT_LE(r.coverage, 1.0);
+    EXPECT_EQ(r.visibleCells, r.reachableCells);  // every free cell is in sight of some candidate
     EXPECT_GE(static_cast<double>(r.seenCells), 0.99 * static_cast<double>(r.reachableCells));
     // Hand bound: the far half of room B (x > 15, 1.5 m x 3 m = 4.5 m^2 of about 28 m^2, so more than the 1 %
     // the target leaves out) must be partly seen. Its cells are at least 15 - 2 = 13 m from the start, so some
-    // viewpoint lies within 8 m of one, i.e. at least 13 - 8 = 5 m (Euclidean) from the start; the tour is at
-    // least that long, and some viewpoint has x >= 15 - 8 = 7.
+    // path cell lies within 8 m of one, i.e. at least 13 - 8 = 5 m (Euclidean) from the start; the tour is at
+    // least that long, and the path reaches x >= 15 - 8 = 7 (the path, not a viewpoint: the robot sees while it
+    // drives).
     EXPECT_GE(r.tourLength, 5.0);
     double maxX = 0.0;
-    for (const auto &v : r.viewpoints)
-        maxX = std::max(maxX, v.x());
+    for (const auto &p : r.path)
+        maxX = std::max(maxX, p.x());
     EXPECT_GE(maxX, 7.0);
-    // And no detour: going to the middle of room B and back into room A's corners is never needed; 2 x 15 m is
-    // a generous upper bound for this heuristic.
-    EXPECT_LE(r.tourLength, 30.0);
+    // And no detour: driving once through the corridor into room B (about 14 m) sees everything.
+    EXPECT_LE(r.tourLength, 16.0);
     EXPECT_NEAR(r.reachableArea, 9.0 + 10.0 + 9.0, 0.2);
     expectValidPath(world, start, r, 0.2);
 }
 
-TEST(Oracle, TourLengthIsTheSumOfGridDistances)
+TEST(Oracle, TourLengthIsThePathLengthAndAtMostTheGridDistances)
 {
-    const World world = twoRoomWorld();
-    const Position start(2.0, 1.5);
+    // Changed with the along-path model: legs are strings pulled over the grid paths, so the tour is at most
+    // the sum of the grid distances between consecutive viewpoints and at least the straight-line one.
+    for (const Position &start : {Position(2.0, 1.5), Position(15.0, 2.0)})
+    {
+        const World world = twoRoomWorld();
+        const OracleResult r = computeOracleTour(world, start);
+        const GridGeometry &g = world.geometry();
+        const auto placements = reachablePlacementCells(world, start, 0.2);
+        double grid = 0.0, straight = 0.0;
+        for (std::size_t i = 1; i < r.viewpointCells.size(); ++i)
+        {
+            grid += gridPathDistances(g, placements, r.viewpointCells[i - 1])[g.linear(r.viewpointCells[i])];
+            straight += (g.cellCenter(r.viewpointCells[i]) - g.cellCenter(r.viewpointCells[i - 1])).norm();
+        }
+        EXPECT_NEAR(polylineLength(r.path), r.tourLength, 1e-9);
+        EXPECT_LE(r.tourLength, grid + 1e-9);
+        EXPECT_GE(r.tourLength, straight - 1e-9);
+        EXPECT_LE(r.tourLength, r.constructedLength + 1e-9);
+        OracleOptions noPath;
+        noPath.computePath = false;
+        const OracleResult q = computeOracleTour(world, start, noPath);
+        EXPECT_TRUE(q.path.empty());
+        EXPECT_EQ(q.tourLength, r.tourLength);
+    }
+}
+
+TEST(Oracle, CoverageAlongThePathMatchesBruteForce)
+{
+    // The incremental, cached coverage of the path against casting every path cell's view again, ray by ray.
+    {
+        const World world = twoRoomWorld();
+        const Position start(2.0, 1.5);
+        const OracleOptions o;
+        const OracleResult r = computeOracleTour(world, start, o);
+        expectCoverageAlongPath(world, start, r, o);
+        EXPECT_GT(r.viewsCast, 0u);
+    }
+    {
+        srm::evaluation::LaserConfig laser;  // 720 beams, as the CLI calls it
+        const OracleOptions o = OracleOptions::fromLaser(laser, 0.2);
+        const auto rendered = srm::evaluation::renderEmbeddedMap("map2", 0.1);
+        const World world(rendered.map, rendered.labels, rendered.name, rendered.start);
+        const Position start = world.start()->position();
+        const OracleResult r = computeOracleTour(world, start, o);
+        expectCoverageAlongPath(world, start, r, o);
+        expectValidPath(world, start, r, 0.2);
+    }
+    {
+        const World world = nicheCorridorWorld();
+        OracleOptions o;
+        o.beams = 90;  // few beams: far cells between the rays, seen only from other path cells
+        o.sensorRange = 5.0;
+        const OracleResult r = computeOracleTour(world, Position(1.0, 1.5), o);
+        expectCoverageAlongPath(world, Position(1.0, 1.5), r, o);
+    }
+}
+
+TEST(Oracle, LocalSearchNeverLengthensTheTour)
+{
+    std::vector<std::pair<World, Position>> cases;
+    cases.emplace_back(twoRoomWorld(), Position(2.0, 1.5));
+    cases.emplace_back(nicheCorridorWorld(), Position(1.0, 1.5));
+    for (const std::string name : {"map1", "map3"})
+    {
+        const auto rendered = srm::evaluation::renderEmbeddedMap(name, 0.1);
+        cases.emplace_back(World(rendered.map, rendered.labels, rendered.name, rendered.start),
+                           rendered.start.position());
+    }
+    for (const auto &[world, start] : cases)
+    {
+        OracleOptions unpruned;
+        unpruned.improvementRounds = 0;
+        const OracleResult r0 = computeOracleTour(world, start, unpruned);
+        const OracleResult r = computeOracleTour(world, start);
+        EXPECT_EQ(r0.rounds, 0u);
+        EXPECT_EQ(r0.prunedViewpoints + r0.movedViewpoints + r0.twoOptMoves + r0.orOptMoves, 0u);
+        EXPECT_EQ(r0.viewpoints.size(), r0.constructedViewpoints + 1);
+        EXPECT_NEAR(r0.tourLength, r0.constructedLength, 1e-6);
+        EXPECT_NEAR(r.constructedLength, r0.tourLength, 1e-6);  // the same construction
+        EXPECT_LE(r.tourLength, r0.tourLength + 1e-9) << world.name();
+        EXPECT_EQ(r.viewpoints.size() + r.prunedViewpoints, r0.viewpoints.size()) << world.name();
+        for (const OracleResult *x : {&r0, &r})
+        {
+            EXPECT_GE(static_cast<double>(x->seenCells), 0.99 * static_cast<double>(x->visibleCells) - 1e-9);
+            expectValidPath(world, start, *x, 0.2);
+        }
+    }
+}
+
+TEST(Oracle, DrivingThroughACorridorOnceSeesEverything)
+{
+    // Every niche is in full view from the corridor in front of it: one drive east, never turning back, sees it
+    // all. A stop-and-look tour would need a viewpoint per niche; the path needs none of them.
+    const World world = nicheCorridorWorld();
+    const Position start(1.0, 1.5);
     const OracleResult r = computeOracleTour(world, start);
-    const auto placements = reachablePlacementCells(world, start, 0.2);
-    double sum = 0.0;
-    for (std::size_t i = 1; i < r.viewpointCells.size(); ++i)
-        sum += gridPathDistances(world.geometry(), placements,
-                                 r.viewpointCells[i - 1])[world.geometry().linear(r.viewpointCells[i])];
-    EXPECT_NEAR(sum, r.tourLength, 1e-9);
+    EXPECT_GE(r.coverage, 0.99);
+    ASSERT_GE(r.path.size(), 2u);
+    for (std::size_t i = 1; i < r.path.size(); ++i)
+    {
+        EXPECT_GE(r.path[i].x(), r.path[i - 1].x() - 1e-9) << "turns back at path point " << i;
+    }
+    // The last niche (x in [26, 27]) is 26 m from the start: the path must get within 8 m of its far corner
+    // and needs no more than the corridor's length, and a single viewpoint at its end (the local search drops the
+    // others: the drive past them sees what they see).
+    EXPECT_GE(r.path.back().x(), 27.0 - 8.0);
+    EXPECT_LE(r.tourLength, 30.5 - 1.0);
+    EXPECT_EQ(r.viewpoints.size(), 2u);
+    expectValidPath(world, start, r, 0.2);
+    expectCoverageAlongPath(world, start, r, OracleOptions());
+}
+
+TEST(Oracle, CellsNoViewReachesAreNotDemanded)
+{
+    // A slot one cell wide (narrower than the robot) leaves the room and bends: its cells past the bend are
+    // reachable free cells (4-connected to the room) that no ray from the room reaches.
+    MapFile m = wallMap(6.0, 6.0, 0.05);
+    carve(m, 0.5, 0.5, 3.5, 3.5);
+    const std::size_t stem = carve(m, 3.4, 2.0, 5.0, 2.05);     // east, one cell high
+    const std::size_t bend = carve(m, 4.95, 2.0, 5.0, 5.5);     // then north, one cell wide
+    ASSERT_GT(stem, 0u);
+    ASSERT_GT(bend, 50u);
+    const World world(m);
+    const Position start(2.0, 2.0);
+    const OracleResult r = computeOracleTour(world, start);
+    EXPECT_LT(r.visibleCells, r.reachableCells);
+    EXPECT_LT(r.coverage, 0.99);  // of the reachable free cells
+    EXPECT_GE(static_cast<double>(r.seenCells), 0.99 * static_cast<double>(r.visibleCells));
+    EXPECT_LT(r.tourLength, 4.0);  // no chase after what cannot be seen
+    expectCoverageAlongPath(world, start, r, OracleOptions());
 }
 
 TEST(Oracle, LowerTargetNeedsNoMoreViewpoints)
@@ -507,6 +720,9 @@ TEST(Oracle, BadInputsThrowNamingTheValue)
     expectInvalidArgument([&]
                           { computeOracleTour(world, start, with([](OracleOptions &o) { o.coverageTarget = 1.5; })); },
                           {"coverageTarget = 1.5"});
+    expectInvalidArgument(
+        [&] { computeOracleTour(world, start, with([](OracleOptions &o) { o.improvementRounds = -1; })); },
+        {"improvementRounds = -1"});
     expectInvalidArgument([&] { computeOracleTour(world, Position(20.0, 1.5)); }, {"start", "(20, 1.5)", "outside"});
     expectInvalidArgument([&] { computeOracleTour(world, Position(5.0, 3.0)); }, {"(5, 3)", "does not fit"});
 }
@@ -539,10 +755,11 @@ TEST(Oracle, EmbeddedMaps)
         const Position start = world.start()->position();
         const OracleResult r = computeOracleTour(world, start);
         std::printf(
-            "oracle %s @ %.3f m/cell: tour %.2f m, %zu viewpoints (+ start), coverage %.4f of %.1f m^2, "
-            "%zu candidates, %zu pruned, %zu 2-opt moves, %.2f s\n",
-            name.c_str(), resolution, r.tourLength, r.viewpoints.size() - 1, r.coverage, r.reachableArea, r.candidates,
-            r.prunedViewpoints, r.twoOptMoves, r.seconds);
+            "oracle %s @ %.3f m/cell: tour %.2f m (constructed %.2f m), %zu viewpoints (+ start), coverage %.4f of "
+            "%.1f m^2, %zu candidates, %zu rounds: %zu dropped, %zu moved, %zu 2-opt, %zu or-opt, %zu views, %.2f s\n",
+            name.c_str(), resolution, r.tourLength, r.constructedLength, r.viewpoints.size() - 1, r.coverage,
+            r.reachableArea, r.candidates, r.rounds, r.prunedViewpoints, r.movedViewpoints, r.twoOptMoves,
+            r.orOptMoves, r.viewsCast, r.seconds);
         EXPECT_GE(r.coverage, 0.99) << name;
         EXPECT_GE(r.viewpoints.size(), 3u) << name;
         EXPECT_GT(r.tourLength, 10.0) << name;

@@ -7,7 +7,7 @@
 // Default mode: for every map x seed x strategy one full exploration (evaluation::Exploration, each strategy with its
 // default planner and optimization: srm/srm+CEM, nearest/grid, maxent/grid, combined/rrtstar). Printed per map and
 // strategy: median and spread (interquartile range, q1..q3, over the seeds) of path length, mission time, travel
-// time, compute time, coverage, the ratio of the path length to the oracle tour (Oracle.h, full-knowledge reference),
+// time, compute time, coverage, the ratio of the path length to the reference tour (ReferenceTour.h, full-knowledge reference),
 // decisions, and how many runs finished. Then per map the ratio SRM / best baseline by median path length (and by
 // median mission time), its average over the maps, a Table II-style block (SRM vs combined: path mean +- sd and mean
 // speed = path / mission time), and the simulation speed (mission time / wall time) of the map3 runs.
@@ -43,7 +43,7 @@
 #include "srm/Image.h"
 #include "srm/evaluation/EmbeddedMaps.h"
 #include "srm/evaluation/Exploration.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/World.h"
 #include "srm/planners/ExplorationStrategy.h"
 
@@ -241,13 +241,13 @@ namespace
         bool optimize{false};
         unsigned int seed{0};
         ev::ExplorationMetrics metrics;
-        double oracle{std::nan("")};
+        double reference{std::nan("")};
         std::size_t collisions{0};
         std::vector<double> planningTimes;  // per decision [s]
         std::vector<double> detectionTimes; // per decision [s]
         double ratio() const
         {
-            return oracle > 0.0 ? metrics.pathLength / oracle : std::nan("");
+            return reference > 0.0 ? metrics.pathLength / reference : std::nan("");
         }
         double simSpeed() const
         {
@@ -258,7 +258,7 @@ namespace
     std::string csvHeader()
     {
         return "mode,map,resolution_m,strategy,planner,optimize,seed,path_length_m,mission_time_s,travel_time_s,"
-               "compute_time_s,mapping_time_s,wall_time_s,sim_speed,coverage,oracle_path_length_m,path_over_oracle,"
+               "compute_time_s,mapping_time_s,wall_time_s,sim_speed,coverage,reference_path_length_m,path_over_reference,"
                "decisions,finished,stop_reason,collisions,planning_failures,blacklisted,replans,road_map_vertices,"
                "planning_time_median_ms,planning_time_max_ms,detection_time_median_ms\n";
     }
@@ -272,7 +272,7 @@ namespace
         s << mode << ',' << r.map << ',' << resolution << ',' << r.strategy << ',' << r.planner << ','
           << (r.optimize ? "true" : "false") << ',' << r.seed << ',' << m.pathLength << ',' << m.missionTime << ','
           << m.travelTime << ',' << m.computeTime << ',' << m.mappingTime << ',' << m.wallTime << ',' << r.simSpeed()
-          << ',' << m.coverage << ',' << r.oracle << ',' << r.ratio() << ',' << m.decisions << ','
+          << ',' << m.coverage << ',' << r.reference << ',' << r.ratio() << ',' << m.decisions << ','
           << (m.finished ? "true" : "false") << ',' << m.stopReason << ',' << r.collisions << ','
           << m.planningFailures << ',' << m.blacklisted << ',' << m.replans << ',' << m.roadMapVertices << ','
           << 1e3 * p.median << ',' << 1e3 * p.max << ',' << 1e3 * d.median << '\n';
@@ -283,7 +283,7 @@ namespace
     {
         std::string name;
         ev::World world;
-        double oracle{std::nan("")};
+        double reference{std::nan("")};
         double reachableArea{std::nan("")};
     };
 
@@ -294,10 +294,10 @@ namespace
         ev::ExplorationOptions e;  // the robot and laser of every run
         // The start exactly as the run resolves it (as `srm compare` does).
         const srm::Pose2D start = w.world.start() ? *w.world.start() : ev::defaultStart(w.world, e.robot.radius);
-        const ev::OracleResult oracle = ev::computeOracleTour(w.world, srm::Position(start.x, start.y),
-                                                              ev::OracleOptions::fromLaser(e.laser, e.robot.radius));
-        w.oracle = oracle.tourLength;
-        w.reachableArea = oracle.reachableArea;
+        const ev::ReferenceTour reference = ev::computeReferenceTour(w.world, srm::Position(start.x, start.y),
+                                                              ev::ReferenceTourOptions::fromLaser(e.laser, e.robot.radius));
+        w.reference = reference.tourLength;
+        w.reachableArea = reference.reachableArea;
         return w;
     }
 
@@ -319,7 +319,7 @@ namespace
         r.planner = result.metrics.planner;
         r.optimize = result.metrics.optimize;
         r.seed = seed;
-        r.oracle = w.oracle;
+        r.reference = w.reference;
         r.collisions = ev::countTrajectoryCollisions(w.world, result.trajectory, e.robot.radius);
         for (const auto &d : result.decisions)
         {
@@ -386,10 +386,10 @@ namespace
                     worlds.size(), o.seeds, o.firstSeed, o.firstSeed + o.seeds - 1, o.strategies.size(), o.resolution);
         for (const auto &w : worlds)
         {
-            std::printf("\n%s: oracle tour %.1f m, reachable free area %.1f m2\n", w.name.c_str(), w.oracle,
+            std::printf("\n%s: reference tour %.1f m, reachable free area %.1f m2\n", w.name.c_str(), w.reference,
                         w.reachableArea);
             std::printf("%-9s %-10s %-20s %-20s %-20s %-17s %-17s %-17s %-14s %s\n", "strategy", "planner", "path[m]",
-                        "mission[s]", "travel[s]", "compute[s]", "coverage[%]", "path/oracle", "decisions",
+                        "mission[s]", "travel[s]", "compute[s]", "coverage[%]", "path/ref", "decisions",
                         "finished");
             for (const auto &s : o.strategies)
             {
@@ -517,7 +517,7 @@ namespace
                     "over all queries of all seeds\n");
         for (const auto &w : worlds)
         {
-            std::printf("\n%s: oracle tour %.1f m, reachable free area %.1f m2\n", w.name.c_str(), w.oracle,
+            std::printf("\n%s: reference tour %.1f m, reachable free area %.1f m2\n", w.name.c_str(), w.reference,
                         w.reachableArea);
             std::printf("%-10s %-20s %-20s %-22s %8s %8s %-17s %s\n", "planner", "path[m]", "mission[s]", "query[ms]",
                         "queries", "failed", "nodes(G)", "finished");

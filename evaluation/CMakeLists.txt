@@ -31,7 +31,7 @@ add_library(srm_evaluation
     ExplorationRender.cpp
     ScriptedTour.cpp
     Snapshot.cpp
-    Oracle.cpp
+    ReferenceTour.cpp
     PlanningProblems.cpp
     TiledMaps.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedMapData.cpp

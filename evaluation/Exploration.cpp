@@ -25,7 +25,7 @@
 #include "srm/evaluation/Candidates.h"
 #include "srm/evaluation/ExplorationMaps.h"
 #include "srm/evaluation/GoalBook.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/PathFollower.h"
 #include "srm/evaluation/PlannerBackend.h"
 #include "srm/evaluation/PlanningContext.h"

@@ -58,7 +58,7 @@ namespace srm
             }
         }  // namespace
 
-        void writeMetricsJson(const std::string &path, const ExplorationResult &result, std::optional<double> oracleLength)
+        void writeMetricsJson(const std::string &path, const ExplorationResult &result, std::optional<double> referenceLength)
         {
             const ExplorationMetrics &m = result.metrics;
             nlohmann::ordered_json o;
@@ -97,11 +97,11 @@ namespace srm
             o["fallback_plans"] = m.fallbackPlans;
             o["scans"] = m.scans;
             o["road_map_vertices"] = m.roadMapVertices;
-            if (oracleLength)
+            if (referenceLength)
             {
-                o["oracle_path_length_m"] = jsonNumber(*oracleLength);
-                o["path_length_over_oracle"] =
-                    jsonNumber(*oracleLength > 0.0 ? m.pathLength / *oracleLength : std::nan(""));
+                o["reference_path_length_m"] = jsonNumber(*referenceLength);
+                o["path_length_over_reference"] =
+                    jsonNumber(*referenceLength > 0.0 ? m.pathLength / *referenceLength : std::nan(""));
             }
             std::vector<double> detection, planning, optimization, decision;
             for (const auto &d : result.decisions)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds in Release, and explores the default embedded map (map3, 21 offices
 # on two corridors) with the four strategies of the paper (srm, nearest frontier, max entropy, combined), printing a
-# comparison table (path length, mission time, coverage, ratio to the oracle tour) and writing the pictures.
+# comparison table (path length, mission time, coverage, ratio to the reference tour) and writing the pictures.
 # Environment: OUT_DIR (default out), MAP (default map3), SEEDS (runs per strategy, default 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."

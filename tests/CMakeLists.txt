@@ -76,7 +76,7 @@ srm_add_test(test_TiledMaps unit/evaluation/test_TiledMaps.cpp srm_evaluation)
 srm_add_test(test_Snapshot unit/evaluation/test_Snapshot.cpp srm_evaluation)
 srm_add_test(test_PlanningProblems unit/evaluation/test_PlanningProblems.cpp srm_evaluation)
 srm_add_test(test_GeometricLabellerAccuracy unit/evaluation/test_GeometricLabellerAccuracy.cpp srm_evaluation)
-srm_add_test(test_Oracle unit/evaluation/test_Oracle.cpp srm_evaluation)
+srm_add_test(test_ReferenceTour unit/evaluation/test_ReferenceTour.cpp srm_evaluation)
 srm_add_test(test_PlannerBackend unit/evaluation/test_PlannerBackend.cpp srm_evaluation)
 srm_add_test(test_PlanningContext unit/evaluation/test_PlanningContext.cpp srm_evaluation)
 srm_add_test(test_GoalBook unit/evaluation/test_GoalBook.cpp srm_evaluation)
@@ -120,7 +120,7 @@ srm_add_cli_explore_test(cli_explore_unknown_strategy fail "explore|--map|map1|-
 srm_add_cli_explore_test(cli_explore_start_in_wall fail "explore|--map|map1|--start|0,0|--quiet")
 srm_add_cli_explore_test(cli_explore_start_not_numbers fail "explore|--map|map1|--start|a,b|--quiet")
 srm_add_cli_explore_test(cli_explore_negative_time_limit fail "explore|--map|map1|--time-limit|-5|--quiet")
-srm_add_cli_explore_test(cli_explore_refuses_foreign_out refused "explore|--map|map1|--quiet|--frames|0|--no-oracle")
+srm_add_cli_explore_test(cli_explore_refuses_foreign_out refused "explore|--map|map1|--quiet|--frames|0|--no-reference")
 srm_add_cli_explore_test(cli_compare_map4 success "compare|--map|map4|--strategies|nearest,srm|--quiet"
     "-DEXPECT=summary.csv")
 

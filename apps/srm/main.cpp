@@ -32,7 +32,7 @@
 #include "srm/evaluation/TiledMaps.h"
 #include "srm/evaluation/Exploration.h"
 #include "srm/evaluation/MapSpec.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/Render.h"
 #include "srm/evaluation/World.h"
 #include "srm/planners/ExplorationStrategy.h"
@@ -109,7 +109,7 @@ namespace
         bool optimize{false};
         bool noCompute{false};
         bool quiet{false};
-        bool noOracle{false};
+        bool noReference{false};
         double lambda{0.2};
         double decisionLambda{1.0};
         double neighbourRadius{-1.0};  // < 0: the default of ExplorationOptions::roadMap
@@ -252,7 +252,7 @@ namespace
     /** One run into \a dir (a folder that is then complete): metrics.json, timeseries.csv, trajectory.csv,
         decisions.csv, final.png and frames/. */
     RunSummary exploreInto(const ev::World &world, const ev::ExplorationOptions &options, const std::filesystem::path &dir,
-                           const ExploreOptions &o, std::optional<double> oracle, const std::string &prefix)
+                           const ExploreOptions &o, std::optional<double> reference, const std::string &prefix)
     {
         namespace fs = std::filesystem;
         ev::Exploration exploration(world, options);
@@ -286,7 +286,7 @@ namespace
             ev::renderExploration(exploration, o.scale).save((dir / "frames" / name).string());
         }
         ev::renderExploration(exploration, o.scale).save((dir / "final.png").string());
-        ev::writeMetricsJson((dir / "metrics.json").string(), result, oracle);
+        ev::writeMetricsJson((dir / "metrics.json").string(), result, reference);
         ev::writeTimeSeriesCsv((dir / "timeseries.csv").string(), result);
         ev::writeTrajectoryCsv((dir / "trajectory.csv").string(), result);
         ev::writeDecisionsCsv((dir / "decisions.csv").string(), result);
@@ -296,10 +296,10 @@ namespace
         return summary;
     }
 
-    std::optional<double> oracleLength(const ev::World &world, const ev::ExplorationOptions &options,
+    std::optional<double> referenceLength(const ev::World &world, const ev::ExplorationOptions &options,
                                        const ExploreOptions &o)
     {
-        if (o.noOracle)
+        if (o.noReference)
             return std::nullopt;
         // The start exactly as the run resolves it, with the run's own check.
         const srm::Pose2D start = ev::explorationStart(world, options);
@@ -308,21 +308,21 @@ namespace
                                        "): a robot of radius " + std::to_string(options.robot.radius) +
                                        " m does not fit there in map '" + world.name() +
                                        "' (inside or touching a wall, or outside the map)");
-        const ev::OracleResult oracle = ev::computeOracleTour(
-            world, srm::Position(start.x, start.y), ev::OracleOptions::fromLaser(options.laser, options.robot.radius));
-        return oracle.tourLength;
+        const ev::ReferenceTour reference = ev::computeReferenceTour(
+            world, srm::Position(start.x, start.y), ev::ReferenceTourOptions::fromLaser(options.laser, options.robot.radius));
+        return reference.tourLength;
     }
 
     void printHeader()
     {
         std::printf("%-9s %-10s %5s %10s %10s %10s %9s %9s %8s %9s  %s\n", "strategy", "planner", "seed", "path[m]",
-                    "mission[s]", "travel[s]", "compute[s]", "coverage", "/oracle", "decisions", "stop");
+                    "mission[s]", "travel[s]", "compute[s]", "coverage", "/ref", "decisions", "stop");
     }
 
-    void printRow(const RunSummary &r, std::optional<double> oracle)
+    void printRow(const RunSummary &r, std::optional<double> reference)
     {
         const auto &m = r.metrics;
-        const double ratio = oracle && *oracle > 0.0 ? m.pathLength / *oracle : std::nan("");
+        const double ratio = reference && *reference > 0.0 ? m.pathLength / *reference : std::nan("");
         std::printf("%-9s %-10s %5u %10.1f %10.1f %10.1f %9.2f %8.1f%% %8.2f %9zu  %s%s\n", m.strategy.c_str(),
                     m.planner.c_str(), static_cast<unsigned int>(m.seed), m.pathLength, m.missionTime, m.travelTime,
                     m.computeTime, 100.0 * m.coverage, ratio, m.decisions, m.stopReason.c_str(),
@@ -337,15 +337,15 @@ namespace
         checkOutFolder(o.out);
         const ev::World world = loadWorld(o);
         const ev::ExplorationOptions options = explorationOptions(o, o.strategy, o.seed);
-        const std::optional<double> oracle = oracleLength(world, options, o);
+        const std::optional<double> reference = referenceLength(world, options, o);
         const fs::path dir(o.out);
         const fs::path tmp = temporaryNextTo(dir);
         try
         {
-            const RunSummary r = exploreInto(world, options, tmp, o, oracle, "[" + o.strategy + "]");
+            const RunSummary r = exploreInto(world, options, tmp, o, reference, "[" + o.strategy + "]");
             commitFolder(tmp, dir);
             printHeader();
-            printRow(r, oracle);
+            printRow(r, reference);
             std::printf("results written to %s\n", dir.string().c_str());
             return r.trajectoryCollisions > 0 ? 3 : 0;
         }
@@ -382,10 +382,10 @@ namespace
         const std::vector<std::string> strategies = splitList(o.strategies);
         for (const auto &s : strategies)
             explorationOptions(o, s, o.seed);  // check every name before the first run
-        const std::optional<double> oracle = oracleLength(world, explorationOptions(o, strategies.front(), o.seed), o);
-        if (oracle)
-            std::printf("map %s: oracle tour %.1f m (full-knowledge reference, see Oracle.h)\n", world.name().c_str(),
-                        *oracle);
+        const std::optional<double> reference = referenceLength(world, explorationOptions(o, strategies.front(), o.seed), o);
+        if (reference)
+            std::printf("map %s: reference tour %.1f m (full-knowledge reference, see ReferenceTour.h)\n", world.name().c_str(),
+                        *reference);
         const fs::path dir(o.out);
         const fs::path tmp = temporaryNextTo(dir);
         try
@@ -393,19 +393,19 @@ namespace
             std::vector<RunSummary> runs;
             std::ostringstream csv;
             csv << "strategy,planner,seed,path_length_m,mission_time_s,travel_time_s,compute_time_s,coverage,"
-                   "oracle_path_length_m,path_over_oracle,decisions,finished,stop_reason,collisions\n";
+                   "reference_path_length_m,path_over_reference,decisions,finished,stop_reason,collisions\n";
             for (const auto &s : strategies)
                 for (unsigned int k = 0; k < o.seeds; ++k)
                 {
                     const unsigned int seed = o.seed + k;
                     const auto options = explorationOptions(o, s, seed);
                     const fs::path runDir = tmp / (s + "_seed" + std::to_string(seed));
-                    runs.push_back(exploreInto(world, options, runDir, o, oracle, "[" + s + " seed " + std::to_string(seed) + "]"));
+                    runs.push_back(exploreInto(world, options, runDir, o, reference, "[" + s + " seed " + std::to_string(seed) + "]"));
                     const auto &m = runs.back().metrics;
                     csv << m.strategy << ',' << m.planner << ',' << m.seed << ',' << m.pathLength << ','
                         << m.missionTime << ',' << m.travelTime << ',' << m.computeTime << ',' << m.coverage << ','
-                        << (oracle ? *oracle : std::nan("")) << ','
-                        << (oracle && *oracle > 0 ? m.pathLength / *oracle : std::nan("")) << ',' << m.decisions
+                        << (reference ? *reference : std::nan("")) << ','
+                        << (reference && *reference > 0 ? m.pathLength / *reference : std::nan("")) << ',' << m.decisions
                         << ',' << (m.finished ? "true" : "false") << ',' << m.stopReason << ','
                         << runs.back().trajectoryCollisions << '\n';
                 }
@@ -416,7 +416,7 @@ namespace
             bool collided = false;
             for (const auto &r : runs)
             {
-                printRow(r, oracle);
+                printRow(r, reference);
                 collided = collided || r.trajectoryCollisions > 0;
             }
             std::printf("results written to %s (summary.csv, one folder per run)\n", dir.string().c_str());
@@ -489,7 +489,7 @@ namespace
         cmd->add_flag("--optimize", o.optimize, "Refine every strategy's paths with CEM");
         cmd->add_flag("--no-compute-time", o.noCompute,
                       "Leave the measured computation time out of the mission time (travel time only)");
-        cmd->add_flag("--no-oracle", o.noOracle, "Skip the oracle reference tour");
+        cmd->add_flag("--no-reference,--no-oracle", o.noReference, "Skip the full-knowledge reference tour (--no-oracle: its former name)");
         cmd->add_flag("--quiet", o.quiet, "No progress line on stderr");
     }
 }  // namespace
@@ -523,7 +523,7 @@ int main(int argc, char **argv)
     compare.frames = 0;
     auto *compareCmd = app.add_subcommand(
         "compare", "Explore a map with several strategies and seeds side by side and print a table (path length, "
-                   "mission time, coverage, ratio to the oracle tour); writes OUT/summary.csv and one folder per run");
+                   "mission time, coverage, ratio to the reference tour); writes OUT/summary.csv and one folder per run");
     addExploreOptions(compareCmd, compare, true);
 
     try

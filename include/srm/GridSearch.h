@@ -38,7 +38,7 @@ namespace srm
         cell. Distances and parents of the last search stay readable until the next one; the buffers are reused,
         so repeated searches on one grid do not allocate.
 
-        The exploration loop (grid distances and paths), the oracle's tour, the scripted tours and the planning
+        The exploration loop (grid distances and paths), the reference tour, the scripted tours and the planning
         problems' reference lengths all use it. */
     class GridSearch
     {

@@ -23,7 +23,7 @@
 #include "field_names.h"
 #include "srm/Exceptions.h"
 #include "srm/evaluation/Exploration.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/Render.h"
 #include "srm/planners/ExplorationStrategy.h"
 
@@ -63,7 +63,7 @@ namespace srm::python
         };
         static const Prefix prefixes[] = {{"ExplorationOptions.", ""},   {"RobotModel.", "robot."},
                                           {"RoadMapParams.", "road_map."}, {"FrontierOptions: ", "frontier."},
-                                          {"LaserConfig: ", "laser."},     {"OracleOptions: ", ""},
+                                          {"LaserConfig: ", "laser."},     {"ReferenceTourOptions: ", ""},
                                           {"GeometricLabellerOptions: ", ""}};
         for (const Prefix &p : prefixes)
         {
@@ -433,10 +433,10 @@ namespace srm::python
                 .def_readonly("decisions", &ExplorationResult::decisions, "List of DecisionRecord.")
                 .def(
                     "write_metrics_json",
-                    [](const ExplorationResult &r, const std::string &path, std::optional<double> oracleLength) {
-                        writeMetricsJson(path, r, oracleLength);
+                    [](const ExplorationResult &r, const std::string &path, std::optional<double> referenceLength) {
+                        writeMetricsJson(path, r, referenceLength);
                     },
-                    "path"_a, "oracle_length"_a = py::none(), "Write metrics.json (atomic). Raises FileError.")
+                    "path"_a, "reference_length"_a = py::none(), "Write metrics.json (atomic). Raises FileError.")
                 .def(
                     "write_time_series_csv",
                     [](const ExplorationResult &r, const std::string &path) { writeTimeSeriesCsv(path, r); }, "path"_a)
@@ -453,7 +453,7 @@ namespace srm::python
                            ")";
                 });
 
-            m.def("write_metrics_json", &writeMetricsJson, "path"_a, "result"_a, "oracle_length"_a = py::none());
+            m.def("write_metrics_json", &writeMetricsJson, "path"_a, "result"_a, "reference_length"_a = py::none());
             m.def("write_time_series_csv", &writeTimeSeriesCsv, "path"_a, "result"_a);
             m.def("write_trajectory_csv", &writeTrajectoryCsv, "path"_a, "result"_a);
             m.def("write_decisions_csv", &writeDecisionsCsv, "path"_a, "result"_a);

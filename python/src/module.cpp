@@ -12,5 +12,5 @@ PYBIND11_MODULE(_srm, m)
     srm::python::initSemantic(m);
     srm::python::initExplorationModule(m);
     srm::python::initStrategies(m);
-    srm::python::initOracle(m);
+    srm::python::initReferenceTour(m);
 }

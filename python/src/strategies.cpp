@@ -23,7 +23,7 @@
 #include "field_names.h"
 #include "srm/Exceptions.h"
 #include "srm/evaluation/Exploration.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/Render.h"
 #include "srm/planners/ExplorationStrategy.h"
 

@@ -6,7 +6,7 @@ A thin, Pythonic layer over the compiled module ``_srm`` (pybind11). Grids are n
 
 Exploration: ``srm.explore("map4", strategy="srm", seed=1)`` runs a whole exploration and returns an
 :class:`ExplorationResult` (``.metrics``, ``.time_series`` structured array, ``.trajectory`` (n, 4)); an
-:class:`Exploration` steps one decision at a time. :func:`oracle_tour` gives the full-knowledge reference tour,
+:class:`Exploration` steps one decision at a time. :func:`reference_tour` gives the full-knowledge reference tour,
 :func:`geometric_labels` a room segmentation, :class:`FrontierDetector` the frontier detectors;
 :mod:`srm.plotting` draws runs and their curves.
 
@@ -44,8 +44,8 @@ from _srm import (  # noqa: F401  (re-exported value types and functions)
     MapFile,
     MapMetadata,
     MapMode,
-    OracleOptions,
-    OracleResult,
+    ReferenceTourOptions,
+    ReferenceTour,
     PlaceLabel,
     PlaceType,
     Pose2D,
@@ -81,8 +81,8 @@ __all__ = [
     "RobotModel", "explore", "world_of", "default_start", "count_trajectory_collisions", "strategy_names",
     "tsp_order", "tour_length", "write_metrics_json", "write_time_series_csv", "write_trajectory_csv",
     "write_decisions_csv",
-    # oracle
-    "OracleOptions", "OracleResult", "oracle_tour", "reachable_free_cells", "reachable_placement_cells",
+    # reference tour
+    "ReferenceTourOptions", "ReferenceTour", "reference_tour", "reachable_free_cells", "reachable_placement_cells",
     "reachable_free_area", "grid_path_distances",
     # frontiers and semantics
     "FrontierCluster", "FrontierMethod", "FrontierOptions", "FrontierResult", "FrontierStats", "ReopenPolicy",
@@ -452,7 +452,7 @@ def count_trajectory_collisions(world, trajectory, radius=0.2, step=0.01):
 
 
 # ---------------------------------------------------------------------------------------------------------------
-# Oracle
+# Reference tour
 
 
 def _settings(cls, options, fields):
@@ -471,17 +471,17 @@ def _position(p):
     return (float(x), float(y))
 
 
-def oracle_tour(world, start=None, options=None, **fields):
-    """The oracle tour (full-knowledge reference path): an :class:`OracleResult` with ``tour_length`` [m],
+def reference_tour(world, start=None, options=None, **fields):
+    """The reference tour (full-knowledge reference path): an :class:`ReferenceTour` with ``tour_length`` [m],
     ``viewpoints`` (k, 2), ``path`` (m, 2), ``coverage`` and ``seen`` (height, width).
 
     ``start``: a position, a pose or None (the world's start, else :func:`default_start`). ``options`` an
-    :class:`OracleOptions`, ``fields`` its fields by name (e.g. ``coverage_target=0.95``)."""
+    :class:`ReferenceTourOptions`, ``fields`` its fields by name (e.g. ``coverage_target=0.95``)."""
     world = world_of(world)
-    options = _settings(OracleOptions, options, fields)
+    options = _settings(ReferenceTourOptions, options, fields)
     if start is None:
         start = world.start if world.start is not None else default_start(world, options.robot_radius)
-    return _srm.compute_oracle_tour(_unwrap(world), _position(start), options)
+    return _srm.compute_reference_tour(_unwrap(world), _position(start), options)
 
 
 def reachable_free_cells(world, start, robot_radius=0.2):

@@ -180,12 +180,12 @@ def plot_coverage_entropy(runs, time="mission_time", figsize=(11, 4)):
     return fig
 
 
-def plot_oracle(oracle, ax, color="tab:purple"):
-    """Draw an oracle tour (srm.oracle_tour()): its grid path and numbered viewpoints; returns the axes."""
-    path = np.asarray(oracle.path, dtype=float).reshape(-1, 2)
+def plot_reference_tour(reference, ax, color="tab:purple"):
+    """Draw a reference tour (srm.reference_tour()): its grid path and numbered viewpoints; returns the axes."""
+    path = np.asarray(reference.path, dtype=float).reshape(-1, 2)
     if len(path):
         ax.plot(path[:, 0], path[:, 1], "--", color=color, linewidth=1.0)
-    viewpoints = np.asarray(oracle.viewpoints, dtype=float).reshape(-1, 2)
+    viewpoints = np.asarray(reference.viewpoints, dtype=float).reshape(-1, 2)
     ax.plot(viewpoints[:, 0], viewpoints[:, 1], "^", color=color, markersize=5)
     return ax
 

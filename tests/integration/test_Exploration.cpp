@@ -1,7 +1,7 @@
 // Integration tests of the exploration loop (srm::evaluation::Exploration): every strategy explores every embedded
 // test map at 0.05 m/cell with two seeds (one ctest entry per run) to >= 95 % coverage without collisions (checked
 // again independently on the executed trajectory), with consistent time series and no oscillation between two goals;
-// reproducibility; the mission time limit; the oracle's sanity bound; bad options; the default start; the geometric
+// reproducibility; the mission time limit; the reference tour's sanity bound; bad options; the default start; the geometric
 // labeller; other planners.
 
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@
 #include "srm/Exceptions.h"
 #include "srm/evaluation/EmbeddedMaps.h"
 #include "srm/evaluation/Exploration.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/World.h"
 
 namespace ev = srm::evaluation;
@@ -31,8 +31,8 @@ namespace
     constexpr double kSameGoal = 0.25;
     // The longest tolerated run of decisions alternating between two goals, A B A B A (see longestAlternation()).
     constexpr std::size_t kMaxAlternation = 5;
-    // Sanity bound: no exploration is shorter than this fraction of the oracle's full-knowledge tour.
-    constexpr double kMinOracleRatio = 0.5;
+    // Sanity bound: no exploration is shorter than this fraction of the reference tour's full-knowledge tour.
+    constexpr double kMinReferenceRatio = 0.5;
 
     ev::World makeWorld(const std::string &name, bool withLabels = true, bool withStart = true)
     {
@@ -113,12 +113,12 @@ namespace
         return s.str();
     }
 
-    double oracleTourLength(const ev::World &world, const ev::ExplorationOptions &options)
+    double referenceTourLength(const ev::World &world, const ev::ExplorationOptions &options)
     {
-        ev::OracleOptions o = ev::OracleOptions::fromLaser(options.laser, options.robot.radius);
+        ev::ReferenceTourOptions o = ev::ReferenceTourOptions::fromLaser(options.laser, options.robot.radius);
         o.computePath = false;
         const srm::Pose2D start = *world.start();
-        return ev::computeOracleTour(world, srm::Position(start.x, start.y), o).tourLength;
+        return ev::computeReferenceTour(world, srm::Position(start.x, start.y), o).tourLength;
     }
 
     /** Everything a finished run must satisfy. */
@@ -245,14 +245,14 @@ TEST_P(ExplorationOnMap, ExploresCompletelyWithoutCollisions)
     EXPECT_EQ(r.metrics.labeller, "ground-truth");
     EXPECT_LE(r.metrics.reachableClustersLeft, r.metrics.clustersLeft);
 
-    // Sanity against the full-knowledge oracle tour.
-    const double oracle = oracleTourLength(world, options);
-    EXPECT_GT(oracle, 0.0);
-    EXPECT_GE(r.metrics.pathLength, kMinOracleRatio * oracle)
-        << "path " << r.metrics.pathLength << " m vs oracle " << oracle << " m; " << describe(r.metrics);
-    std::printf("%s: path %.1f m (%.2f x oracle %.1f m), mission %.1f s, coverage %.3f, decisions %zu, wall %.1f s\n",
+    // Sanity against the full-knowledge reference tour.
+    const double reference = referenceTourLength(world, options);
+    EXPECT_GT(reference, 0.0);
+    EXPECT_GE(r.metrics.pathLength, kMinReferenceRatio * reference)
+        << "path " << r.metrics.pathLength << " m vs reference " << reference << " m; " << describe(r.metrics);
+    std::printf("%s: path %.1f m (%.2f x reference %.1f m), mission %.1f s, coverage %.3f, decisions %zu, wall %.1f s\n",
                 runName(::testing::TestParamInfo<RunParam>(GetParam(), 0)).c_str(), r.metrics.pathLength,
-                r.metrics.pathLength / oracle, oracle, r.metrics.missionTime, r.metrics.coverage, r.metrics.decisions,
+                r.metrics.pathLength / reference, reference, r.metrics.missionTime, r.metrics.coverage, r.metrics.decisions,
                 r.metrics.wallTime);
 }
 

@@ -1,4 +1,4 @@
-"""Exploration bindings: the exploration loop, options, oracle tour, strategies' helpers, labels, plotting."""
+"""Exploration bindings: the exploration loop, options, reference tour, strategies' helpers, labels, plotting."""
 import math
 
 import numpy as np
@@ -104,7 +104,8 @@ def test_options_defaults_and_fields():
     assert options.strategy == "srm" and options.planner == "" and options.optimize is None
     assert options.seed == 1 and options.robot.radius == 0.2 and options.start is None
     assert options.frontier_method == srm.FrontierMethod.Srm
-    assert options.road_map.bridge_radius == 2.0 and options.road_map.neighbour_radius == 2.5
+    assert options.road_map.bridge_radius == 2.0 and options.road_map.neighbour_radius == 6.0
+    assert options.road_map.max_neighbours == 12
     options.robot.radius = 0.25  # nested settings change in place
     options.start = (1.0, 2.0)
     options.frontier_method = "wfd"
@@ -171,44 +172,48 @@ def test_nearest_on_a_room_and_files(tmp_path):
     m.data = data
     result = srm.explore(srm.World(m, name="room"), strategy="nearest", seed=1, resolution=0.1)
     assert result.metrics.finished and result.metrics.coverage >= 0.95 and result.metrics.labeller == "geometric"
-    result.write_metrics_json(str(tmp_path / "metrics.json"), oracle_length=4.0)
+    result.write_metrics_json(str(tmp_path / "metrics.json"), reference_length=4.0)
     srm.write_time_series_csv(str(tmp_path / "ts.csv"), result)
     result.write_trajectory_csv(str(tmp_path / "trajectory.csv"))
     result.write_decisions_csv(str(tmp_path / "decisions.csv"))
     import json
     metrics = json.loads((tmp_path / "metrics.json").read_text())
-    assert metrics["coverage"] == pytest.approx(result.metrics.coverage) and metrics["oracle_path_length_m"] == 4.0
+    assert metrics["coverage"] == pytest.approx(result.metrics.coverage) and metrics["reference_path_length_m"] == 4.0
     rows = (tmp_path / "ts.csv").read_text().strip().splitlines()
     assert len(rows) == len(result.time_series) + 1
     with pytest.raises(srm.FileError):
         result.write_metrics_json(str(tmp_path / "missing" / "dir" / "m.json"))
 
 
-def test_oracle_tour(small_world):
+def test_reference_tour(small_world):
     start = small_world.start
-    oracle = srm.oracle_tour(small_world)
-    assert oracle.tour_length > 10.0
-    viewpoints = oracle.viewpoints
+    reference = srm.reference_tour(small_world)
+    assert reference.tour_length > 10.0
+    viewpoints = reference.viewpoints
     assert viewpoints.ndim == 2 and viewpoints.shape[1] == 2 and len(viewpoints) >= 3
     assert np.hypot(viewpoints[0, 0] - start.x, viewpoints[0, 1] - start.y) < 0.1
-    assert oracle.coverage >= 0.99
-    path = oracle.path
-    assert path.shape[1] == 2 and len(path) > len(viewpoints)
-    assert np.hypot(*np.diff(path, axis=0).T).sum() == pytest.approx(oracle.tour_length, rel=1e-6)
+    assert reference.coverage >= 0.99
+    path = reference.path
+    assert path.shape[1] == 2 and len(path) >= len(viewpoints)  # viewpoints are corners of the path
+    assert np.hypot(*np.diff(path, axis=0).T).sum() == pytest.approx(reference.tour_length, rel=1e-6)
     reachable = srm.reachable_free_cells(small_world, start)
-    seen = oracle.seen
+    seen = reference.seen
     assert seen.shape == reachable.shape == (small_world.geometry.height, small_world.geometry.width)
-    assert np.count_nonzero(seen) == oracle.seen_cells and not np.any(seen & ~reachable)
-    assert np.count_nonzero(reachable) == oracle.reachable_cells
-    assert srm.reachable_free_area(small_world, start) == pytest.approx(oracle.reachable_area)
+    assert np.count_nonzero(seen) == reference.seen_cells and not np.any(seen & ~reachable)
+    assert np.count_nonzero(reachable) == reference.reachable_cells
+    assert reference.seen_cells >= 0.99 * reference.visible_cells and reference.visible_cells <= reference.reachable_cells
+    assert reference.tour_length <= reference.constructed_length + 1e-9
+    unimproved = srm.reference_tour(small_world, improvement_rounds=0)
+    assert unimproved.tour_length == pytest.approx(reference.constructed_length)
+    assert srm.reachable_free_area(small_world, start) == pytest.approx(reference.reachable_area)
     placements = srm.reachable_placement_cells(small_world, (start.x, start.y))
     distances = srm.grid_path_distances(small_world.geometry, placements,
                                         small_world.geometry.world_to_cell((start.x, start.y)))
     assert np.all(np.isfinite(distances[placements])) and np.all(np.isinf(distances[~placements]))
     with pytest.raises(ValueError, match="coverageTarget"):
-        srm.oracle_tour(small_world, coverage_target=0.0)
+        srm.reference_tour(small_world, coverage_target=0.0)
     with pytest.raises(ValueError, match="outside"):
-        srm.oracle_tour(small_world, start=(-50.0, -50.0))
+        srm.reference_tour(small_world, start=(-50.0, -50.0))
 
 
 def test_tsp_order():
@@ -269,8 +274,8 @@ def test_plotting_writes_pngs(map4_run, small_world, tmp_path):
     assert len(data) > 5000 and data[:8] == b"\x89PNG\r\n\x1a\n"
 
     ax = plotting.plot_exploration(quick.exploration)
-    plotting.plot_oracle(srm.oracle_tour(small_world, compute_path=True), ax)
-    ax.figure.savefig(tmp_path / "oracle.png", dpi=50)
+    plotting.plot_reference_tour(srm.reference_tour(small_world, compute_path=True), ax)
+    ax.figure.savefig(tmp_path / "reference_tour.png", dpi=50)
     plotting.plt.close(ax.figure)
 
     fig = plotting.plot_coverage_entropy({"srm (0.05 m)": map4_run, "nearest (0.1 m)": quick})

@@ -78,7 +78,7 @@ namespace srm
             /** \brief The path being followed (or last followed) [m]. */
             const std::vector<Position> &currentPath() const;
             /** \brief Reachable free cells of the ground truth, the coverage's denominator (reachableFreeCells(),
-                Oracle.h). */
+                ReferenceTour.h). */
             const std::vector<std::uint8_t> &reachableCells() const;
 
         private:

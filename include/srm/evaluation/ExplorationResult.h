@@ -128,11 +128,11 @@ namespace srm
             decisions, replans, blacklisted, planning_failures, collisions, clusters_left, reachable_clusters_left,
             clusters_left_by_reason, fallback_decisions, fallback_plans,
             scans, road_map_vertices, finished,
-            stop_reason, strategy, planner, labeller, optimize, map, seed, oracle_path_length_m (when \a oracleLength
+            stop_reason, strategy, planner, labeller, optimize, map, seed, reference_path_length_m (when \a referenceLength
             is given), and per-decision timing summaries). Atomic (temporary file, then rename).
             \throw FileError naming the file. */
         void writeMetricsJson(const std::string &path, const ExplorationResult &result,
-                              std::optional<double> oracleLength = {});
+                              std::optional<double> referenceLength = {});
         /** \brief CSV: mission_time_s,travel_time_s,path_length_m,entropy_bits,explored_area_m2,coverage. Atomic. */
         void writeTimeSeriesCsv(const std::string &path, const ExplorationResult &result);
         /** \brief CSV: travel_time_s,x_m,y_m,yaw_rad. Atomic. */

@@ -15,7 +15,7 @@
 #include "srm/evaluation/Candidates.h"
 #include "srm/evaluation/ExplorationMaps.h"
 #include "srm/evaluation/Laser.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 
 using namespace srm;
 using namespace srm::evaluation;

@@ -50,7 +50,7 @@ TEST(ExplorationWriters, MetricsJsonRoundTripsThroughAJsonParser)
     EXPECT_EQ(j.at("seed"), 3);
     EXPECT_EQ(j.at("path_length_m").get<double>(), 12.345678901234567);  // full precision
     EXPECT_TRUE(j.at("mission_time_s").is_null());                      // NaN has no JSON spelling
-    EXPECT_NEAR(j.at("path_length_over_oracle").get<double>(), 1.2345678901234567, 1e-15);
+    EXPECT_NEAR(j.at("path_length_over_reference").get<double>(), 1.2345678901234567, 1e-15);
     EXPECT_EQ(j.at("decisions"), 2);
     EXPECT_EQ(j.at("clusters_left"), 0);
     EXPECT_EQ(j.at("reachable_clusters_left"), 0);
@@ -59,8 +59,8 @@ TEST(ExplorationWriters, MetricsJsonRoundTripsThroughAJsonParser)
     EXPECT_EQ(j.at("finished"), true);
     EXPECT_EQ(j.at("stop_reason"), "explored");
 
-    writeMetricsJson(dir.file("no_oracle.json"), sample());
-    EXPECT_FALSE(nlohmann::json::parse(srm::test::readBytes(dir.file("no_oracle.json"))).contains("oracle_path_length_m"));
+    writeMetricsJson(dir.file("no_reference.json"), sample());
+    EXPECT_FALSE(nlohmann::json::parse(srm::test::readBytes(dir.file("no_reference.json"))).contains("reference_path_length_m"));
 }
 
 TEST(ExplorationWriters, CsvTablesHaveAHeaderAndOneRowPerRecord)

@@ -1,7 +1,7 @@
 /*********************************************************************
  * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
  *********************************************************************/
-// Bindings of the oracle tour (evaluation/Oracle.h).
+// Bindings of the reference tour (evaluation/ReferenceTour.h).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -23,7 +23,7 @@
 #include "field_names.h"
 #include "srm/Exceptions.h"
 #include "srm/evaluation/Exploration.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/Render.h"
 #include "srm/planners/ExplorationStrategy.h"
 
@@ -34,50 +34,54 @@ namespace srm::python
 
     namespace
     {
-        /** The oracle's result with the grid its per-cell flags refer to. */
-        struct OracleTour
+        /** The reference tour with the grid its per-cell flags refer to. */
+        struct ReferenceTourWithGrid
         {
-            OracleResult result;
+            ReferenceTour result;
             GridGeometry geometry;
         };
     }  // namespace
 
-    void initOracle(py::module_ &m)
+    void initReferenceTour(py::module_ &m)
     {
-        const OracleOptions o0;
-        py::class_<OracleOptions>(m, "OracleOptions", "Parameters of oracle_tour().")
+        const ReferenceTourOptions o0;
+        py::class_<ReferenceTourOptions>(m, "ReferenceTourOptions", "Parameters of reference_tour().")
             .def(py::init([](double robotRadius, double sensorRange, int beams, double viewpointSpacing,
-                             double coverageTarget, bool computePath) {
-                     OracleOptions o;
+                             double coverageTarget, bool computePath, int improvementRounds) {
+                     ReferenceTourOptions o;
                      o.robotRadius = robotRadius;
                      o.sensorRange = sensorRange;
                      o.beams = beams;
                      o.viewpointSpacing = viewpointSpacing;
                      o.coverageTarget = coverageTarget;
                      o.computePath = computePath;
+                     o.improvementRounds = improvementRounds;
                      return o;
                  }),
                  py::kw_only(), "robot_radius"_a = o0.robotRadius, "sensor_range"_a = o0.sensorRange,
                  "beams"_a = o0.beams, "viewpoint_spacing"_a = o0.viewpointSpacing,
-                 "coverage_target"_a = o0.coverageTarget, "compute_path"_a = o0.computePath)
-            .def_static("from_laser", &OracleOptions::fromLaser, "laser"_a, "robot_radius"_a = 0.2)
-            .def_readwrite("robot_radius", &OracleOptions::robotRadius, "[m], >= 0.")
-            .def_readwrite("sensor_range", &OracleOptions::sensorRange, "[m], > 0.")
-            .def_readwrite("beams", &OracleOptions::beams, "Rays per viewpoint; 0 = automatic.")
-            .def_readwrite("viewpoint_spacing", &OracleOptions::viewpointSpacing, "[m], > 0.")
-            .def_readwrite("coverage_target", &OracleOptions::coverageTarget, "In (0, 1].")
-            .def_readwrite("compute_path", &OracleOptions::computePath)
+                 "coverage_target"_a = o0.coverageTarget, "compute_path"_a = o0.computePath,
+                 "improvement_rounds"_a = o0.improvementRounds)
+            .def_static("from_laser", &ReferenceTourOptions::fromLaser, "laser"_a, "robot_radius"_a = 0.2)
+            .def_readwrite("robot_radius", &ReferenceTourOptions::robotRadius, "[m], >= 0.")
+            .def_readwrite("sensor_range", &ReferenceTourOptions::sensorRange, "[m], > 0.")
+            .def_readwrite("beams", &ReferenceTourOptions::beams, "Rays per viewpoint; 0 = automatic.")
+            .def_readwrite("viewpoint_spacing", &ReferenceTourOptions::viewpointSpacing, "[m], > 0.")
+            .def_readwrite("coverage_target", &ReferenceTourOptions::coverageTarget, "In (0, 1].")
+            .def_readwrite("compute_path", &ReferenceTourOptions::computePath)
+            .def_readwrite("improvement_rounds", &ReferenceTourOptions::improvementRounds,
+                           "Rounds of local search after the construction, >= 0.")
             .def(
-                "validate", [](const OracleOptions &o) { withPythonFieldNames(false, [&] { o.validate(); }); },
+                "validate", [](const ReferenceTourOptions &o) { withPythonFieldNames(false, [&] { o.validate(); }); },
                 "Raise InvalidArgument (a ValueError) naming the first invalid field.");
 
-        py::class_<OracleTour>(m, "OracleResult", "The oracle tour: a full-knowledge reference path length.")
+        py::class_<ReferenceTourWithGrid>(m, "ReferenceTour", "The reference tour: a full-knowledge reference path length.")
             .def_property_readonly(
-                "viewpoints", [](const OracleTour &t) { return positionsArray(t.result.viewpoints); },
+                "viewpoints", [](const ReferenceTourWithGrid &t) { return positionsArray(t.result.viewpoints); },
                 "float64 (k, 2) [m] in visiting order; row 0 is the start.")
             .def_property_readonly(
                 "viewpoint_cells",
-                [](const OracleTour &t) {
+                [](const ReferenceTourWithGrid &t) {
                     const auto &cells = t.result.viewpointCells;
                     py::array_t<std::int32_t> out({static_cast<py::ssize_t>(cells.size()), py::ssize_t{2}});
                     auto a = out.mutable_unchecked<2>();
@@ -89,39 +93,44 @@ namespace srm::python
                     return out;
                 },
                 "int32 (k, 2) cells (x = column, y = row from the bottom).")
-            .def_property_readonly("tour_length", [](const OracleTour &t) { return t.result.tourLength; },
+            .def_property_readonly("tour_length", [](const ReferenceTourWithGrid &t) { return t.result.tourLength; },
                                    "Length of the open tour [m].")
             .def_property_readonly(
-                "path", [](const OracleTour &t) { return positionsArray(t.result.path); },
+                "path", [](const ReferenceTourWithGrid &t) { return positionsArray(t.result.path); },
                 "float64 (m, 2): the tour along grid paths [m] (empty unless compute_path).")
-            .def_property_readonly("coverage", [](const OracleTour &t) { return t.result.coverage; })
+            .def_property_readonly("coverage", [](const ReferenceTourWithGrid &t) { return t.result.coverage; })
             .def_property_readonly(
-                "seen", [](const OracleTour &t) { return flagGrid(t.geometry, t.result.seen); },
+                "seen", [](const ReferenceTourWithGrid &t) { return flagGrid(t.geometry, t.result.seen); },
                 "bool (height, width): reachable free cells seen from the viewpoints.")
-            .def_property_readonly("geometry", [](const OracleTour &t) { return t.geometry; })
-            .def_property_readonly("reachable_cells", [](const OracleTour &t) { return t.result.reachableCells; })
-            .def_property_readonly("seen_cells", [](const OracleTour &t) { return t.result.seenCells; })
-            .def_property_readonly("reachable_area", [](const OracleTour &t) { return t.result.reachableArea; })
-            .def_property_readonly("candidates", [](const OracleTour &t) { return t.result.candidates; })
+            .def_property_readonly("geometry", [](const ReferenceTourWithGrid &t) { return t.geometry; })
+            .def_property_readonly("reachable_cells", [](const ReferenceTourWithGrid &t) { return t.result.reachableCells; })
+            .def_property_readonly("seen_cells", [](const ReferenceTourWithGrid &t) { return t.result.seenCells; })
+            .def_property_readonly("visible_cells", [](const ReferenceTourWithGrid &t) { return t.result.visibleCells; },
+                                   "Reachable free cells any view could see (the coverage target's base).")
+            .def_property_readonly("constructed_length",
+                                   [](const ReferenceTourWithGrid &t) { return t.result.constructedLength; },
+                                   "Length of the constructed tour before the local search [m].")
+            .def_property_readonly("reachable_area", [](const ReferenceTourWithGrid &t) { return t.result.reachableArea; })
+            .def_property_readonly("candidates", [](const ReferenceTourWithGrid &t) { return t.result.candidates; })
             .def_property_readonly("pruned_viewpoints",
-                                   [](const OracleTour &t) { return t.result.prunedViewpoints; })
-            .def_property_readonly("two_opt_moves", [](const OracleTour &t) { return t.result.twoOptMoves; })
-            .def_property_readonly("seconds", [](const OracleTour &t) { return t.result.seconds; })
-            .def("__repr__", [](const OracleTour &t) {
-                return "OracleResult(tour_length=" + std::to_string(t.result.tourLength) +
+                                   [](const ReferenceTourWithGrid &t) { return t.result.prunedViewpoints; })
+            .def_property_readonly("two_opt_moves", [](const ReferenceTourWithGrid &t) { return t.result.twoOptMoves; })
+            .def_property_readonly("seconds", [](const ReferenceTourWithGrid &t) { return t.result.seconds; })
+            .def("__repr__", [](const ReferenceTourWithGrid &t) {
+                return "ReferenceTour(tour_length=" + std::to_string(t.result.tourLength) +
                        ", viewpoints=" + std::to_string(t.result.viewpoints.size()) +
                        ", coverage=" + std::to_string(t.result.coverage) + ")";
             });
 
         m.def(
-            "compute_oracle_tour",
-            [](const World &world, const Position &start, const OracleOptions &options) {
+            "compute_reference_tour",
+            [](const World &world, const Position &start, const ReferenceTourOptions &options) {
                 return withPythonFieldNames(false, [&] {
                     py::gil_scoped_release release;
-                    return OracleTour{computeOracleTour(world, start, options), world.geometry()};
+                    return ReferenceTourWithGrid{computeReferenceTour(world, start, options), world.geometry()};
                 });
             },
-            "world"_a, "start"_a, "options"_a = OracleOptions());
+            "world"_a, "start"_a, "options"_a = ReferenceTourOptions());
         m.def(
             "reachable_free_cells",
             [](const World &world, const Position &start, double robotRadius) {

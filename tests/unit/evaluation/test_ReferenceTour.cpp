@@ -21,7 +21,7 @@
 #include "srm/MapIO.h"
 #include "srm/RayTracing.h"
 #include "srm/evaluation/EmbeddedMaps.h"
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/Render.h"
 #include "srm/evaluation/World.h"
 
@@ -30,14 +30,14 @@ using srm::Index;
 using srm::InvalidArgument;
 using srm::MapFile;
 using srm::Position;
-using srm::evaluation::computeOracleTour;
+using srm::evaluation::computeReferenceTour;
 using srm::evaluation::DistanceMatrix;
 using srm::evaluation::gridPathDistances;
 using srm::evaluation::improveTourTwoOpt;
 using srm::evaluation::nearestNeighbourTour;
 using srm::evaluation::openTourLength;
-using srm::evaluation::OracleOptions;
-using srm::evaluation::OracleResult;
+using srm::evaluation::ReferenceTourOptions;
+using srm::evaluation::ReferenceTour;
 using srm::evaluation::reachableFreeArea;
 using srm::evaluation::reachableFreeCells;
 using srm::evaluation::reachablePlacementCells;
@@ -137,7 +137,7 @@ namespace
     /** The path is a polyline from the start's cell centre over reachable placements (checked for every cell the
         traversal visits and at sample points every resolution / 20), its length is the tour length, and the
         viewpoints are corners of it, in order. */
-    void expectValidPath(const World &world, const Position &start, const OracleResult &r, double robotRadius)
+    void expectValidPath(const World &world, const Position &start, const ReferenceTour &r, double robotRadius)
     {
         const GridGeometry &g = world.geometry();
         const auto placements = reachablePlacementCells(world, start, robotRadius);
@@ -176,9 +176,9 @@ namespace
     }
 
     /** Brute force: the reachable free cells seen from the centre of every cell the path passes through and from
-        the start, each view cast ray by ray with traverseSegment() (Oracle.h's model). */
-    std::vector<std::uint8_t> seenAlongPath(const World &world, const Position &start, const OracleResult &r,
-                                            const OracleOptions &o)
+        the start, each view cast ray by ray with traverseSegment() (ReferenceTour.h's model). */
+    std::vector<std::uint8_t> seenAlongPath(const World &world, const Position &start, const ReferenceTour &r,
+                                            const ReferenceTourOptions &o)
     {
         const GridGeometry &g = world.geometry();
         const auto reachable = reachableFreeCells(world, start, o.robotRadius);
@@ -213,8 +213,8 @@ namespace
     }
 
     /** The result's coverage equals the brute-force one and meets the target. */
-    void expectCoverageAlongPath(const World &world, const Position &start, const OracleResult &r,
-                                 const OracleOptions &o)
+    void expectCoverageAlongPath(const World &world, const Position &start, const ReferenceTour &r,
+                                 const ReferenceTourOptions &o)
     {
         ASSERT_FALSE(r.path.empty());
         const auto seen = seenAlongPath(world, start, r, o);
@@ -426,7 +426,7 @@ namespace
     }
 }  // namespace
 
-TEST(OracleTour, NearestNeighbourOnALine)
+TEST(ReferenceTourWithGrid, NearestNeighbourOnALine)
 {
     const DistanceMatrix d = euclidean({Position(0, 0), Position(5, 0), Position(1, 0), Position(2, 0)});
     EXPECT_EQ(nearestNeighbourTour(d, 0), (std::vector<std::size_t>{0, 2, 3, 1}));
@@ -435,7 +435,7 @@ TEST(OracleTour, NearestNeighbourOnALine)
     EXPECT_TRUE(nearestNeighbourTour(DistanceMatrix{}, 0).empty());
 }
 
-TEST(OracleTour, TwoOptUncrossesAndKeepsTheStart)
+TEST(ReferenceTourWithGrid, TwoOptUncrossesAndKeepsTheStart)
 {
     // On a line, 0 -> 2 -> 1 -> 3 has length 2 + 1 + 2 = 5; the best open path from 0 is 0 1 2 3 (length 3).
     const DistanceMatrix d = euclidean({Position(0, 0), Position(1, 0), Position(2, 0), Position(3, 0)});
@@ -448,7 +448,7 @@ TEST(OracleTour, TwoOptUncrossesAndKeepsTheStart)
     EXPECT_EQ(order, (std::vector<std::size_t>{0, 1, 2, 3}));
 }
 
-TEST(OracleTour, TwoOptNeverMakesATourLonger)
+TEST(ReferenceTourWithGrid, TwoOptNeverMakesATourLonger)
 {
     std::mt19937 rng(42);
     std::uniform_real_distribution<double> u(0.0, 10.0);
@@ -485,22 +485,22 @@ TEST(OracleTour, TwoOptNeverMakesATourLonger)
     }
 }
 
-TEST(OracleTour, BadMatrixThrows)
+TEST(ReferenceTourWithGrid, BadMatrixThrows)
 {
     expectInvalidArgument([] { nearestNeighbourTour(DistanceMatrix{{0.0, 1.0}, {1.0}}, 0); }, {"row 1", "1 entries"});
     expectInvalidArgument([] { nearestNeighbourTour(DistanceMatrix{{0.0}}, 3); }, {"first = 3"});
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// The oracle
+// The reference tour
 
-TEST(Oracle, SingleRoomNeedsOnlyTheStart)
+TEST(ReferenceTour, SingleRoomNeedsOnlyTheStart)
 {
     MapFile m = wallMap(5.0, 5.0, 0.05);
     carve(m, 0.5, 0.5, 4.5, 4.5);  // 4 m x 4 m, all within 2.9 m of the centre
     const World world(m);
     const Position start(2.5, 2.5);
-    const OracleResult r = computeOracleTour(world, start);
+    const ReferenceTour r = computeReferenceTour(world, start);
     ASSERT_EQ(r.viewpoints.size(), 1u);
     EXPECT_EQ(r.viewpoints.front(), start);
     EXPECT_EQ(r.tourLength, 0.0);
@@ -512,11 +512,11 @@ TEST(Oracle, SingleRoomNeedsOnlyTheStart)
     EXPECT_EQ(r.path.size(), 1u);
 }
 
-TEST(Oracle, TwoRoomsJoinedByACorridor)
+TEST(ReferenceTour, TwoRoomsJoinedByACorridor)
 {
     const World world = twoRoomWorld();
     const Position start(2.0, 1.5);
-    const OracleResult r = computeOracleTour(world, start);
+    const ReferenceTour r = computeReferenceTour(world, start);
     ASSERT_GE(r.viewpoints.size(), 2u);
     EXPECT_GE(r.coverage, 0.99);
     EXPECT_LE(r.coverage, 1.0);
@@ -538,14 +538,14 @@ TEST(Oracle, TwoRoomsJoinedByACorridor)
     expectValidPath(world, start, r, 0.2);
 }
 
-TEST(Oracle, TourLengthIsThePathLengthAndAtMostTheGridDistances)
+TEST(ReferenceTour, TourLengthIsThePathLengthAndAtMostTheGridDistances)
 {
     // Changed with the along-path model: legs are strings pulled over the grid paths, so the tour is at most
     // the sum of the grid distances between consecutive viewpoints and at least the straight-line one.
     for (const Position &start : {Position(2.0, 1.5), Position(15.0, 2.0)})
     {
         const World world = twoRoomWorld();
-        const OracleResult r = computeOracleTour(world, start);
+        const ReferenceTour r = computeReferenceTour(world, start);
         const GridGeometry &g = world.geometry();
         const auto placements = reachablePlacementCells(world, start, 0.2);
         double grid = 0.0, straight = 0.0;
@@ -558,46 +558,46 @@ TEST(Oracle, TourLengthIsThePathLengthAndAtMostTheGridDistances)
         EXPECT_LE(r.tourLength, grid + 1e-9);
         EXPECT_GE(r.tourLength, straight - 1e-9);
         EXPECT_LE(r.tourLength, r.constructedLength + 1e-9);
-        OracleOptions noPath;
+        ReferenceTourOptions noPath;
         noPath.computePath = false;
-        const OracleResult q = computeOracleTour(world, start, noPath);
+        const ReferenceTour q = computeReferenceTour(world, start, noPath);
         EXPECT_TRUE(q.path.empty());
         EXPECT_EQ(q.tourLength, r.tourLength);
     }
 }
 
-TEST(Oracle, CoverageAlongThePathMatchesBruteForce)
+TEST(ReferenceTour, CoverageAlongThePathMatchesBruteForce)
 {
     // The incremental, cached coverage of the path against casting every path cell's view again, ray by ray.
     {
         const World world = twoRoomWorld();
         const Position start(2.0, 1.5);
-        const OracleOptions o;
-        const OracleResult r = computeOracleTour(world, start, o);
+        const ReferenceTourOptions o;
+        const ReferenceTour r = computeReferenceTour(world, start, o);
         expectCoverageAlongPath(world, start, r, o);
         EXPECT_GT(r.viewsCast, 0u);
     }
     {
         srm::evaluation::LaserConfig laser;  // 720 beams, as the CLI calls it
-        const OracleOptions o = OracleOptions::fromLaser(laser, 0.2);
+        const ReferenceTourOptions o = ReferenceTourOptions::fromLaser(laser, 0.2);
         const auto rendered = srm::evaluation::renderEmbeddedMap("map2", 0.1);
         const World world(rendered.map, rendered.labels, rendered.name, rendered.start);
         const Position start = world.start()->position();
-        const OracleResult r = computeOracleTour(world, start, o);
+        const ReferenceTour r = computeReferenceTour(world, start, o);
         expectCoverageAlongPath(world, start, r, o);
         expectValidPath(world, start, r, 0.2);
     }
     {
         const World world = nicheCorridorWorld();
-        OracleOptions o;
+        ReferenceTourOptions o;
         o.beams = 90;  // few beams: far cells between the rays, seen only from other path cells
         o.sensorRange = 5.0;
-        const OracleResult r = computeOracleTour(world, Position(1.0, 1.5), o);
+        const ReferenceTour r = computeReferenceTour(world, Position(1.0, 1.5), o);
         expectCoverageAlongPath(world, Position(1.0, 1.5), r, o);
     }
 }
 
-TEST(Oracle, LocalSearchNeverLengthensTheTour)
+TEST(ReferenceTour, LocalSearchNeverLengthensTheTour)
 {
     std::vector<std::pair<World, Position>> cases;
     cases.emplace_back(twoRoomWorld(), Position(2.0, 1.5));
@@ -610,10 +610,10 @@ TEST(Oracle, LocalSearchNeverLengthensTheTour)
     }
     for (const auto &[world, start] : cases)
     {
-        OracleOptions unpruned;
+        ReferenceTourOptions unpruned;
         unpruned.improvementRounds = 0;
-        const OracleResult r0 = computeOracleTour(world, start, unpruned);
-        const OracleResult r = computeOracleTour(world, start);
+        const ReferenceTour r0 = computeReferenceTour(world, start, unpruned);
+        const ReferenceTour r = computeReferenceTour(world, start);
         EXPECT_EQ(r0.rounds, 0u);
         EXPECT_EQ(r0.prunedViewpoints + r0.movedViewpoints + r0.twoOptMoves + r0.orOptMoves, 0u);
         EXPECT_EQ(r0.viewpoints.size(), r0.constructedViewpoints + 1);
@@ -621,7 +621,7 @@ TEST(Oracle, LocalSearchNeverLengthensTheTour)
         EXPECT_NEAR(r.constructedLength, r0.tourLength, 1e-6);  // the same construction
         EXPECT_LE(r.tourLength, r0.tourLength + 1e-9) << world.name();
         EXPECT_EQ(r.viewpoints.size() + r.prunedViewpoints, r0.viewpoints.size()) << world.name();
-        for (const OracleResult *x : {&r0, &r})
+        for (const ReferenceTour *x : {&r0, &r})
         {
             EXPECT_GE(static_cast<double>(x->seenCells), 0.99 * static_cast<double>(x->visibleCells) - 1e-9);
             expectValidPath(world, start, *x, 0.2);
@@ -629,13 +629,13 @@ TEST(Oracle, LocalSearchNeverLengthensTheTour)
     }
 }
 
-TEST(Oracle, DrivingThroughACorridorOnceSeesEverything)
+TEST(ReferenceTour, DrivingThroughACorridorOnceSeesEverything)
 {
     // Every niche is in full view from the corridor in front of it: one drive east, never turning back, sees it
     // all. A stop-and-look tour would need a viewpoint per niche; the path needs none of them.
     const World world = nicheCorridorWorld();
     const Position start(1.0, 1.5);
-    const OracleResult r = computeOracleTour(world, start);
+    const ReferenceTour r = computeReferenceTour(world, start);
     EXPECT_GE(r.coverage, 0.99);
     ASSERT_GE(r.path.size(), 2u);
     for (std::size_t i = 1; i < r.path.size(); ++i)
@@ -649,10 +649,10 @@ TEST(Oracle, DrivingThroughACorridorOnceSeesEverything)
     EXPECT_LE(r.tourLength, 30.5 - 1.0);
     EXPECT_EQ(r.viewpoints.size(), 2u);
     expectValidPath(world, start, r, 0.2);
-    expectCoverageAlongPath(world, start, r, OracleOptions());
+    expectCoverageAlongPath(world, start, r, ReferenceTourOptions());
 }
 
-TEST(Oracle, CellsNoViewReachesAreNotDemanded)
+TEST(ReferenceTour, CellsNoViewReachesAreNotDemanded)
 {
     // A slot one cell wide (narrower than the robot) leaves the room and bends: its cells past the bend are
     // reachable free cells (4-connected to the room) that no ray from the room reaches.
@@ -664,31 +664,31 @@ TEST(Oracle, CellsNoViewReachesAreNotDemanded)
     ASSERT_GT(bend, 50u);
     const World world(m);
     const Position start(2.0, 2.0);
-    const OracleResult r = computeOracleTour(world, start);
+    const ReferenceTour r = computeReferenceTour(world, start);
     EXPECT_LT(r.visibleCells, r.reachableCells);
     EXPECT_LT(r.coverage, 0.99);  // of the reachable free cells
     EXPECT_GE(static_cast<double>(r.seenCells), 0.99 * static_cast<double>(r.visibleCells));
     EXPECT_LT(r.tourLength, 4.0);  // no chase after what cannot be seen
-    expectCoverageAlongPath(world, start, r, OracleOptions());
+    expectCoverageAlongPath(world, start, r, ReferenceTourOptions());
 }
 
-TEST(Oracle, LowerTargetNeedsNoMoreViewpoints)
+TEST(ReferenceTour, LowerTargetNeedsNoMoreViewpoints)
 {
     const World world = twoRoomWorld();
-    OracleOptions o;
+    ReferenceTourOptions o;
     o.coverageTarget = 0.5;
-    const OracleResult low = computeOracleTour(world, Position(2.0, 1.5), o);
-    const OracleResult high = computeOracleTour(world, Position(2.0, 1.5));
+    const ReferenceTour low = computeReferenceTour(world, Position(2.0, 1.5), o);
+    const ReferenceTour high = computeReferenceTour(world, Position(2.0, 1.5));
     EXPECT_GE(low.coverage, 0.5);
     EXPECT_LE(low.viewpoints.size(), high.viewpoints.size());
     EXPECT_LE(low.tourLength, high.tourLength + 1e-9);
 }
 
-TEST(Oracle, IsDeterministic)
+TEST(ReferenceTour, IsDeterministic)
 {
     const World world = twoRoomWorld();
-    const OracleResult a = computeOracleTour(world, Position(2.0, 1.5));
-    const OracleResult b = computeOracleTour(world, Position(2.0, 1.5));
+    const ReferenceTour a = computeReferenceTour(world, Position(2.0, 1.5));
+    const ReferenceTour b = computeReferenceTour(world, Position(2.0, 1.5));
     EXPECT_EQ(a.viewpoints, b.viewpoints);
     EXPECT_EQ(a.tourLength, b.tourLength);
     EXPECT_EQ(a.coverage, b.coverage);
@@ -697,65 +697,65 @@ TEST(Oracle, IsDeterministic)
     EXPECT_EQ(a.path, b.path);
 }
 
-TEST(Oracle, BadInputsThrowNamingTheValue)
+TEST(ReferenceTour, BadInputsThrowNamingTheValue)
 {
     const World world = twoRoomWorld();
     const Position start(2.0, 1.5);
     const auto with = [](auto set)
     {
-        OracleOptions o;
+        ReferenceTourOptions o;
         set(o);
         return o;
     };
     expectInvalidArgument([&]
-                          { computeOracleTour(world, start, with([](OracleOptions &o) { o.robotRadius = -0.1; })); },
+                          { computeReferenceTour(world, start, with([](ReferenceTourOptions &o) { o.robotRadius = -0.1; })); },
                           {"robotRadius = -0.1"});
-    expectInvalidArgument([&] { computeOracleTour(world, start, with([](OracleOptions &o) { o.sensorRange = 0.0; })); },
+    expectInvalidArgument([&] { computeReferenceTour(world, start, with([](ReferenceTourOptions &o) { o.sensorRange = 0.0; })); },
                           {"sensorRange = 0"});
-    expectInvalidArgument([&] { computeOracleTour(world, start, with([](OracleOptions &o) { o.beams = -1; })); },
+    expectInvalidArgument([&] { computeReferenceTour(world, start, with([](ReferenceTourOptions &o) { o.beams = -1; })); },
                           {"beams = -1"});
     expectInvalidArgument(
-        [&] { computeOracleTour(world, start, with([](OracleOptions &o) { o.viewpointSpacing = kInf; })); },
+        [&] { computeReferenceTour(world, start, with([](ReferenceTourOptions &o) { o.viewpointSpacing = kInf; })); },
         {"viewpointSpacing = inf"});
     expectInvalidArgument([&]
-                          { computeOracleTour(world, start, with([](OracleOptions &o) { o.coverageTarget = 1.5; })); },
+                          { computeReferenceTour(world, start, with([](ReferenceTourOptions &o) { o.coverageTarget = 1.5; })); },
                           {"coverageTarget = 1.5"});
     expectInvalidArgument(
-        [&] { computeOracleTour(world, start, with([](OracleOptions &o) { o.improvementRounds = -1; })); },
+        [&] { computeReferenceTour(world, start, with([](ReferenceTourOptions &o) { o.improvementRounds = -1; })); },
         {"improvementRounds = -1"});
-    expectInvalidArgument([&] { computeOracleTour(world, Position(20.0, 1.5)); }, {"start", "(20, 1.5)", "outside"});
-    expectInvalidArgument([&] { computeOracleTour(world, Position(5.0, 3.0)); }, {"(5, 3)", "does not fit"});
+    expectInvalidArgument([&] { computeReferenceTour(world, Position(20.0, 1.5)); }, {"start", "(20, 1.5)", "outside"});
+    expectInvalidArgument([&] { computeReferenceTour(world, Position(5.0, 3.0)); }, {"(5, 3)", "does not fit"});
 }
 
-TEST(Oracle, OptionsFromLaser)
+TEST(ReferenceTour, OptionsFromLaser)
 {
     srm::evaluation::LaserConfig laser;
     laser.maxRange = 5.0;
     laser.beams = 180;
-    const OracleOptions o = OracleOptions::fromLaser(laser, 0.25);
+    const ReferenceTourOptions o = ReferenceTourOptions::fromLaser(laser, 0.25);
     EXPECT_EQ(o.sensorRange, 5.0);
     EXPECT_EQ(o.beams, 180);
     EXPECT_EQ(o.robotRadius, 0.25);
     EXPECT_NO_THROW(o.validate());
 }
 
-/** The oracle on the embedded maps; prints tour length, viewpoints and time per map. The resolution is 0.1 m unless
-    SRM_ORACLE_RESOLUTION says otherwise; with SRM_ORACLE_FIGURES=<dir> it writes <dir>/oracle_<map>.png. */
-TEST(Oracle, EmbeddedMaps)
+/** The reference tour on the embedded maps; prints tour length, viewpoints and time per map. The resolution is 0.1 m unless
+    SRM_REFERENCE_RESOLUTION says otherwise; with SRM_REFERENCE_FIGURES=<dir> it writes <dir>/reference_<map>.png. */
+TEST(ReferenceTour, EmbeddedMaps)
 {
     double resolution = 0.1;
-    if (const char *env = std::getenv("SRM_ORACLE_RESOLUTION"))
+    if (const char *env = std::getenv("SRM_REFERENCE_RESOLUTION"))
         resolution = std::atof(env);
-    const char *figures = std::getenv("SRM_ORACLE_FIGURES");
+    const char *figures = std::getenv("SRM_REFERENCE_FIGURES");
     for (const std::string &name : srm::evaluation::embeddedMapNames())
     {
         const auto rendered = srm::evaluation::renderEmbeddedMap(name, resolution);
         const World world(rendered.map, rendered.labels, rendered.name, rendered.start);
         ASSERT_TRUE(world.start().has_value());
         const Position start = world.start()->position();
-        const OracleResult r = computeOracleTour(world, start);
+        const ReferenceTour r = computeReferenceTour(world, start);
         std::printf(
-            "oracle %s @ %.3f m/cell: tour %.2f m (constructed %.2f m), %zu viewpoints (+ start), coverage %.4f of "
+            "reference tour %s @ %.3f m/cell: tour %.2f m (constructed %.2f m), %zu viewpoints (+ start), coverage %.4f of "
             "%.1f m^2, %zu candidates, %zu rounds: %zu dropped, %zu moved, %zu 2-opt, %zu or-opt, %zu views, %.2f s\n",
             name.c_str(), resolution, r.tourLength, r.constructedLength, r.viewpoints.size() - 1, r.coverage,
             r.reachableArea, r.candidates, r.rounds, r.prunedViewpoints, r.movedViewpoints, r.twoOptMoves,
@@ -779,7 +779,7 @@ TEST(Oracle, EmbeddedMaps)
                 canvas.drawDisc(r.viewpoints[v], 0.15, {255, 140, 0});
             canvas.drawDisc(start, 0.2, srm::evaluation::colors::START);
             std::filesystem::create_directories(figures);
-            canvas.save(std::string(figures) + "/oracle_" + name + ".png");
+            canvas.save(std::string(figures) + "/reference_" + name + ".png");
         }
     }
 }

@@ -2,7 +2,7 @@
  * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
  *********************************************************************/
 
-#include "srm/evaluation/Oracle.h"
+#include "srm/evaluation/ReferenceTour.h"
 
 #include <algorithm>
 #include <array>
@@ -56,13 +56,13 @@ namespace srm::evaluation
 
         [[noreturn]] void invalidOption(const std::string &field, const std::string &value, const std::string &rule)
         {
-            throw InvalidArgument("OracleOptions: " + field + " = " + value + " is invalid: " + rule);
+            throw InvalidArgument("ReferenceTourOptions: " + field + " = " + value + " is invalid: " + rule);
         }
 
         void checkRadius(double robotRadius)
         {
             if (!(robotRadius >= 0.0) || !std::isfinite(robotRadius))
-                throw InvalidArgument("oracle: robotRadius = " + detail::formatNumber(robotRadius) +
+                throw InvalidArgument("reference tour: robotRadius = " + detail::formatNumber(robotRadius) +
                                       " is invalid: must be non-negative and finite [m]");
         }
 
@@ -73,10 +73,10 @@ namespace srm::evaluation
             const GridGeometry &g = world.geometry();
             const auto cell = g.worldToCell(start);
             if (!cell)
-                throw InvalidArgument("oracle: start " + point(start) + " is outside the grid " + point(g.origin) +
+                throw InvalidArgument("reference tour: start " + point(start) + " is outside the grid " + point(g.origin) +
                                       " - " + point(g.maxCorner()));
             if (!world.discFits(start, robotRadius))
-                throw InvalidArgument("oracle: the robot (robotRadius = " + detail::formatNumber(robotRadius) +
+                throw InvalidArgument("reference tour: the robot (robotRadius = " + detail::formatNumber(robotRadius) +
                                       " m) does not fit at start " + point(start) +
                                       " (clearance = " + detail::formatNumber(world.clearance(start)) + " m)");
             return *cell;
@@ -90,7 +90,7 @@ namespace srm::evaluation
             return search.run({source}, [&](const Index &c) { return passable[g.linear(c)] != 0; }, targets);
         }
 
-        int effectiveBeams(const OracleOptions &options, double resolution)
+        int effectiveBeams(const ReferenceTourOptions &options, double resolution)
         {
             if (options.beams > 0)
                 return options.beams;
@@ -100,7 +100,7 @@ namespace srm::evaluation
         /** Reachable free cells seen by the rays from \a origin, appended to \a out without duplicates, using
             \a stamp (one entry per cell) with the value \a mark. */
         void castView(const World &world, const std::vector<std::uint8_t> &reachable, const Position &origin,
-                      const OracleOptions &options, std::vector<std::uint32_t> &stamp, std::uint32_t mark,
+                      const ReferenceTourOptions &options, std::vector<std::uint32_t> &stamp, std::uint32_t mark,
                       std::vector<std::uint32_t> &out)
         {
             const GridGeometry &g = world.geometry();
@@ -296,16 +296,16 @@ namespace srm::evaluation
         return moves;
     }
 
-    OracleOptions OracleOptions::fromLaser(const LaserConfig &laser, double robotRadius)
+    ReferenceTourOptions ReferenceTourOptions::fromLaser(const LaserConfig &laser, double robotRadius)
     {
-        OracleOptions o;
+        ReferenceTourOptions o;
         o.robotRadius = robotRadius;
         o.sensorRange = laser.maxRange;
         o.beams = laser.beams;
         return o;
     }
 
-    void OracleOptions::validate() const
+    void ReferenceTourOptions::validate() const
     {
         if (!(robotRadius >= 0.0) || !std::isfinite(robotRadius))
             invalidOption("robotRadius", detail::formatNumber(robotRadius), "must be non-negative and finite [m]");
@@ -716,7 +716,7 @@ namespace srm::evaluation
                         path = search_.pathTo(to);
                     }
                     if (path.empty())
-                        throw InvalidArgument("oracle: internal error, no grid path between drivable cells");
+                        throw InvalidArgument("reference tour: internal error, no grid path between drivable cells");
                 }
                 // Greedy string pulling: from each corner, the farthest path cell in sight (found by doubling,
                 // then bisection), so the leg needs O(log n) sight checks per corner.
@@ -1261,7 +1261,7 @@ namespace srm::evaluation
         };
     }  // namespace
 
-    OracleResult computeOracleTour(const World &world, const Position &start, const OracleOptions &options)
+    ReferenceTour computeReferenceTour(const World &world, const Position &start, const ReferenceTourOptions &options)
     {
         const auto t0 = std::chrono::steady_clock::now();
         options.validate();
@@ -1273,7 +1273,7 @@ namespace srm::evaluation
         const std::vector<std::uint8_t> placements = placementsFrom(world, startCell, options.robotRadius);
         const std::vector<std::uint8_t> reachable = freeFrom(world, placements);
         const std::vector<std::uint8_t> drivable = drivableFrom(g, placements, s);
-        OracleResult result;
+        ReferenceTour result;
         result.reachableCells =
             static_cast<std::size_t>(std::count(reachable.begin(), reachable.end(), std::uint8_t{1}));
         result.reachableArea = static_cast<double>(result.reachableCells) * g.cellArea();

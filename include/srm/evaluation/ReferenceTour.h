@@ -2,8 +2,8 @@
  * SRM toolkit: semantic road maps for autonomous exploration (BSD-3-Clause).
  *********************************************************************/
 
-#ifndef SRM_EVALUATION_ORACLE_H
-#define SRM_EVALUATION_ORACLE_H
+#ifndef SRM_EVALUATION_REFERENCE_TOUR_H
+#define SRM_EVALUATION_REFERENCE_TOUR_H
 
 #include <cstddef>
 #include <cstdint>
@@ -79,8 +79,8 @@ namespace srm::evaluation
         \return the number of moves applied. */
     std::size_t improveTourTwoOpt(const DistanceMatrix &distances, std::vector<std::size_t> &order);
 
-    /** \brief Parameters of computeOracleTour(). */
-    struct OracleOptions
+    /** \brief Parameters of computeReferenceTour(). */
+    struct ReferenceTourOptions
     {
         /** \brief Radius of the disc robot [m], >= 0 and finite. */
         double robotRadius{0.2};
@@ -94,42 +94,42 @@ namespace srm::evaluation
         int beams{0};
         /** \brief Spacing of the candidate viewpoints [m], > 0 and finite: the grid is cut into square blocks of
             round(spacing / resolution) cells (at least one) and each block holding a drivable cell (see
-            computeOracleTour()) gives one candidate, its drivable cell nearest the block's centre. */
+            computeReferenceTour()) gives one candidate, its drivable cell nearest the block's centre. */
         double viewpointSpacing{0.5};
         /** \brief Fraction of the *visible* reachable free cells the path must see, in (0, 1]: of
-            OracleResult::visibleCells, the cells the start and the candidate viewpoints could see together (on
+            ReferenceTour::visibleCells, the cells the start and the candidate viewpoints could see together (on
             the embedded maps all the reachable free cells; on willow-full-0.05 98.7 % of them, as free cells
             of its SLAM map stick out through gaps in the walls where no view reaches them). */
         double coverageTarget{0.99};
-        /** \brief Return OracleResult::path (it is computed in any case). */
+        /** \brief Return ReferenceTour::path (it is computed in any case). */
         bool computePath{true};
         /** \brief Rounds of local search after the construction, >= 0 (0 keeps the constructed tour); it stops
             earlier when a round changes nothing (usually after 3 to 8 rounds). */
         int improvementRounds{20};
 
-        /** \brief Options with the range and number of beams of a laser (its field of view is ignored: the oracle
-            sees the full circle from every cell of its path, see computeOracleTour()) and the other fields
+        /** \brief Options with the range and number of beams of a laser (its field of view is ignored: the reference tour
+            sees the full circle from every cell of its path, see computeReferenceTour()) and the other fields
             default. A laser's 720 beams leave cells between the rays beyond about 5.7 m at 0.05 m/cell; set
             beams = 0 afterwards for the automatic count. */
-        static OracleOptions fromLaser(const LaserConfig &laser, double robotRadius = 0.2);
+        static ReferenceTourOptions fromLaser(const LaserConfig &laser, double robotRadius = 0.2);
 
         /** \brief Check every field.
             @throw InvalidArgument naming the first invalid field and its value. */
         void validate() const;
     };
 
-    /** \brief Result of computeOracleTour(). */
-    struct OracleResult
+    /** \brief Result of computeReferenceTour(). */
+    struct ReferenceTour
     {
         /** \brief The tour's nodes in visiting order [m]: element 0 is the start, then the viewpoints (cell
             centres), each a corner of path. The number of viewpoints is viewpoints.size() - 1. */
         std::vector<Position> viewpoints;
         /** \brief Cells of viewpoints (element 0 the start's cell). */
         std::vector<Index> viewpointCells;
-        /** \brief Length of path [m] (the polyline's length, also when OracleOptions::computePath is off); 0 when
+        /** \brief Length of path [m] (the polyline's length, also when ReferenceTourOptions::computePath is off); 0 when
             the start sees enough alone. */
         double tourLength{0.0};
-        /** \brief The tour as a polyline [m] (empty unless OracleOptions::computePath): from the start's cell
+        /** \brief The tour as a polyline [m] (empty unless ReferenceTourOptions::computePath): from the start's cell
             centre through cell centres, each segment a straight line over drivable cells (every cell
             traverseSegment() visits along it, either way round, is one). */
         std::vector<Position> path;
@@ -139,7 +139,7 @@ namespace srm::evaluation
         std::vector<std::uint8_t> seen;
         /** \brief Number of reachable free cells (the coverage denominator, as in DESIGN.md section 5), of those
             seen, and of those the start and the candidate viewpoints could see together (the base of
-            OracleOptions::coverageTarget). */
+            ReferenceTourOptions::coverageTarget). */
         std::size_t reachableCells{0};
         std::size_t seenCells{0};
         std::size_t visibleCells{0};
@@ -165,28 +165,28 @@ namespace srm::evaluation
         double seconds{0.0};
     };
 
-    /** \brief The oracle tour: a full-knowledge *reference* for the path length of an exploration, from a planner
+    /** \brief The reference tour: a full-knowledge *reference* for the path length of an exploration, from a planner
         that knows the whole map and senses while it drives: a short open path from the start from which the
-        robot sees OracleOptions::coverageTarget of the free space it could see at all. Report exploration path
+        robot sees ReferenceTourOptions::coverageTarget of the free space it could see at all. Report exploration path
         lengths as a ratio to its tourLength.
 
         @par The model
-        - Full knowledge of the map, a disc robot of OracleOptions::robotRadius. The robot drives on *drivable*
+        - Full knowledge of the map, a disc robot of ReferenceTourOptions::robotRadius. The robot drives on *drivable*
           cells: the reachablePlacementCells() that GridSearch's moves reach from the start's cell (8-neighbour
           steps, a diagonal one only when both cells beside it are placements: no corner cutting).
         - The path is a polyline through drivable cell centres; a segment may join two of them when every cell
           traverseSegment() visits along it (either way round) is drivable.
         - Sensing along the path: from the centre of every cell the path passes through (every cell
           traverseSegment() visits along a segment, either way round) the robot sees the full circle:
-          OracleOptions::beams rays, evenly spaced, the first along +x, up to OracleOptions::sensorRange, each
+          ReferenceTourOptions::beams rays, evenly spaced, the first along +x, up to ReferenceTourOptions::sensorRange, each
           stopping at the first obstacle cell (as Laser::castRay); a ray sees the reachable free cells
           (reachableFreeCells()) it crosses. The start's own view is cast from \a start itself.
         - Coverage: seenCells / reachableCells, as an exploration's (DESIGN.md section 5). The target is
-          OracleOptions::coverageTarget of OracleResult::visibleCells: cells no candidate viewpoint sees are not
+          ReferenceTourOptions::coverageTarget of ReferenceTour::visibleCells: cells no candidate viewpoint sees are not
           demanded (if the construction still cannot reach the target, the local search keeps what it reached).
 
         @par Short description
-        (a) Candidates: one drivable cell per block of OracleOptions::viewpointSpacing, with its view.
+        (a) Candidates: one drivable cell per block of ReferenceTourOptions::viewpointSpacing, with its view.
         (b) Construction: starting from the start alone, repeatedly the candidate with the most unseen cells in its
         own view per metre of detour (2 x its grid distance to the path so far, plus a fixed 2 m) is inserted into
         the tour, splitting the leg that passes nearest to it or appended at the end, whichever lengthens the tour
@@ -194,7 +194,7 @@ namespace srm::evaluation
         (c) Legs: the grid path between two nodes (GridSearch over the drivable cells), shortened by line of sight
         (string pulling: from each corner the farthest path cell in sight, then corners whose neighbours see each
         other are dropped), so leg lengths are close to Euclidean shortest paths.
-        (d) Local search, in rounds until nothing changes (at most OracleOptions::improvementRounds): drop a
+        (d) Local search, in rounds until nothing changes (at most ReferenceTourOptions::improvementRounds): drop a
         viewpoint (its predecessor goes straight to its successor); 2-opt (reverse a run of nodes) and or-opt
         (move a run of up to three nodes elsewhere, either way round) towards nearby nodes; and, once those
         settle, move a viewpoint along one of its legs towards its predecessor or successor (bisection over the
@@ -203,8 +203,8 @@ namespace srm::evaluation
         a leg's view (the union of its cells' views) is computed once, each cell's view is cast once (cached as
         runs of cells) by a prefix tree of the rays.
         Everything runs at the world's own resolution, single-threaded: at 0.05 m/cell with the laser's 720 beams
-        0.5 to 1.5 s for an embedded map, 0.5 to 7 s for the real maps of /work/shared/maps/real (about 18 s for
-        willow-full-0.05).
+        0.5 to 1.5 s for an embedded map, 0.5 to 7 s for the real maps of SOURCES.md (about 18 s for
+        willow-full-0.05, 1165 x 945 cells).
 
         @par What it is, and what it is not
         A full-knowledge reference, neither exact nor a proven bound:
@@ -219,9 +219,9 @@ namespace srm::evaluation
         tour it is; a ratio below 1 is not impossible (the target leaves out 1 %) but would deserve a look. The
         result also depends a little on the resolution and the options: compare ratios at one setting.
 
-        @throw InvalidArgument when \a options are invalid (OracleOptions::validate()), \a start is outside the
+        @throw InvalidArgument when \a options are invalid (ReferenceTourOptions::validate()), \a start is outside the
         grid or the robot does not fit there (reachablePlacementCells()); the message names the value. */
-    OracleResult computeOracleTour(const World &world, const Position &start, const OracleOptions &options = {});
+    ReferenceTour computeReferenceTour(const World &world, const Position &start, const ReferenceTourOptions &options = {});
 }  // namespace srm::evaluation
 
 #endif

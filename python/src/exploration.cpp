@@ -23,6 +23,7 @@
 #include "field_names.h"
 #include "srm/Exceptions.h"
 #include "srm/evaluation/Exploration.h"
+#include "srm/evaluation/ExplorationStart.h"
 #include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/Render.h"
 #include "srm/planners/ExplorationStrategy.h"
@@ -479,6 +480,13 @@ namespace srm::python
 
             m.def("default_start", &defaultStart, "world"_a, "robot_radius"_a = RobotModel().radius,
                   "Free cell nearest the centre of the largest region where the robot fits, yaw 0.");
+            m.def(
+                "exploration_start",
+                [](const World &world, const ExplorationOptions &options)
+                { return withPythonFieldNames(true, [&] { return explorationStart(world, options); }); },
+                "world"_a, "options"_a = ExplorationOptions(),
+                "The start of a run with these options: options.start, else the world's start, else default_start() for "
+                "the road map's growth radius (what srm explore starts from).");
         }
 
         void initExploration(py::module_ &m)

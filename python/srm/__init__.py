@@ -78,7 +78,8 @@ __all__ = [
     "embedded_map_names", "load_map", "save_map", "render_map", "make_grid_segment_checker", "explore_tour",
     # exploration
     "Connectivity", "DecisionRecord", "ExplorationMetrics", "ExplorationOptions", "ExplorationResult", "Exploration",
-    "RobotModel", "explore", "world_of", "default_start", "count_trajectory_collisions", "strategy_names",
+    "RobotModel", "explore", "world_of", "default_start", "exploration_start", "count_trajectory_collisions",
+    "strategy_names",
     "tsp_order", "tour_length", "write_metrics_json", "write_time_series_csv", "write_trajectory_csv",
     "write_decisions_csv",
     # reference tour
@@ -445,6 +446,14 @@ def default_start(world, robot_radius=0.2):
     return _srm.default_start(_unwrap(world_of(world)), robot_radius)
 
 
+def exploration_start(world, options=None, **fields):
+    """The start pose of an exploration of ``world`` with ``options`` (an :class:`ExplorationOptions`, ``fields`` its
+    fields by name): ``options.start``, else the world's start, else :func:`default_start` for the radius the road
+    map grows with. This is where ``srm explore`` and :func:`explore` start."""
+    options = _settings(ExplorationOptions, options, fields)
+    return _srm.exploration_start(_unwrap(world_of(world)), options)
+
+
 def count_trajectory_collisions(world, trajectory, radius=0.2, step=0.01):
     """Motions of ``trajectory`` (an :class:`ExplorationResult` or an (n, 4) array) overlapping the world's
     obstacles, checked every ``step`` m with a disc of ``radius`` m."""
@@ -480,7 +489,7 @@ def reference_tour(world, start=None, options=None, **fields):
     world = world_of(world)
     options = _settings(ReferenceTourOptions, options, fields)
     if start is None:
-        start = world.start if world.start is not None else default_start(world, options.robot_radius)
+        start = exploration_start(world)
     return _srm.compute_reference_tour(_unwrap(world), _position(start), options)
 
 

@@ -324,3 +324,19 @@ def test_decision_breakdown_adds_up(map4_run, tmp_path, capsys):
 
     assert breakdown.main([str(tmp_path / "nothing")]) == 2
     assert "no metrics.json" in capsys.readouterr().err
+
+
+def test_reference_tour_starts_where_the_exploration_starts(tmp_path):
+    """On a map without a start, the reference tour's default start is the exploration's (srm explore's) start."""
+    m = srm.MapFile()
+    m.geometry = srm.GridGeometry(resolution=0.1, width=40, height=30)
+    data = np.full((30, 40), 100, dtype=np.int8)
+    data[2:-2, 2:-2] = 0
+    data[2:-2, 19:21] = 100  # a wall with a gap: two rooms
+    data[12:16, 19:21] = 0
+    m.data = data
+    world = srm.World(m, name="two rooms")
+    start = srm.exploration_start(world)
+    tour = srm.reference_tour(world)
+    assert np.hypot(tour.viewpoints[0][0] - start.x, tour.viewpoints[0][1] - start.y) < 1e-9
+    assert srm.exploration_start(world, start=(1.0, 1.0)).x == 1.0

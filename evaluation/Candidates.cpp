@@ -78,8 +78,9 @@ namespace srm
             if (const auto cell = g.worldToCell(robot))
             {
                 search.emplace(g);
+                const DistanceField::ClearanceTest clear = field.clearanceTest(radius);
                 search->run({g.linear(*cell)}, [&](const Index &c)
-                            { return grid.state(c) != CellState::Occupied && field.distance(c) >= radius; });
+                            { return grid.state(c) != CellState::Occupied && field.clears(c, clear); });
             }
             for (const FrontierCluster &cluster : frontiers.clusters)
             {

@@ -120,7 +120,8 @@ namespace srm
             if (!searched_)
                 return true;
             const double radius = planning ? context_->planRadius() : context_->execRadius();
-            auto passable = [&](const Index &c) { return grid.state(c) == CellState::Free && field.distance(c) >= radius; };
+            const DistanceField::ClearanceTest clear = field.clearanceTest(radius);
+            auto passable = [&](const Index &c) { return grid.state(c) == CellState::Free && field.clears(c, clear); };
             if (planning)
                 search_->run({g.linear(*startCell)}, passable);
             else
@@ -128,9 +129,9 @@ namespace srm
                 // The recovery goes through cells below the planning clearance only where it must: they cost
                 // kTightCellCost times their length (its distances are that cost), so its paths keep the margin
                 // against range noise elsewhere.
-                const double planRadius = context_->planRadius();
+                const DistanceField::ClearanceTest plan = field.clearanceTest(context_->planRadius());
                 search_->runWithCost({g.linear(*startCell)}, passable, [&](const Index &c)
-                                     { return field.distance(c) >= planRadius ? 1.0 : kTightCellCost; });
+                                     { return field.clears(c, plan) ? 1.0 : kTightCellCost; });
             }
             return true;
         }

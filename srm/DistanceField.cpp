@@ -219,6 +219,34 @@ namespace srm
         return std::min(std::sqrt(static_cast<double>(d)) * geometry_.resolution, maxDistance_);
     }
 
+    DistanceField::ClearanceTest DistanceField::clearanceTest(double radius, bool positive) const
+    {
+        if (std::isnan(radius))
+            throw InvalidArgument("DistanceField::clearanceTest: radius is NaN");
+        // distance() of a stored squared distance d, as distance() computes it; non-decreasing in d.
+        const auto value = [this](std::int64_t d)
+        { return std::min(std::sqrt(static_cast<double>(d)) * geometry_.resolution, maxDistance_); };
+        const auto passes = [&](double v) { return v >= radius && (!positive || v > 0.0); };
+        ClearanceTest t;
+        t.beyondPasses = passes(maxDistance_);
+        std::int64_t lo = 0, hi = limitSq_;  // stored squared distances lie in [0, limitSq_]
+        if (!passes(value(hi)))
+        {
+            t.minSquared = std::numeric_limits<std::int64_t>::max();
+            return t;
+        }
+        while (lo < hi)  // the least d in [lo, hi] that passes
+        {
+            const std::int64_t mid = lo + (hi - lo) / 2;
+            if (passes(value(mid)))
+                hi = mid;
+            else
+                lo = mid + 1;
+        }
+        t.minSquared = lo;
+        return t;
+    }
+
     std::optional<double> DistanceField::distanceAt(const Position &position) const
     {
         const auto cell = geometry_.worldToCell(position);

@@ -210,17 +210,17 @@ namespace srm
                                   numberString(robotRadius) + " m");
         const GridGeometry *geometry = &grid.geometry();
         const DistanceField *field = &distances;
-        return [geometry, field, robotRadius](const Position &a, const Position &b)
+        // distance(cell) > 0 and >= robotRadius, as squared cells. The field must not change its geometry or
+        // truncation while the checker lives (update() does neither).
+        const DistanceField::ClearanceTest clear = distances.clearanceTest(robotRadius, true);
+        return [geometry, field, clear](const Position &a, const Position &b)
         {
             // The grid is a rectangle: with both end points inside, so is the whole segment.
             if (!geometry->worldToCell(a) || !geometry->worldToCell(b))
                 return false;
             return traverseSegment(*geometry, a, b,
                                    [&](const Index &cell, double, double)
-                                   {
-                                       const double d = field->distance(cell);
-                                       return d > 0.0 && d >= robotRadius;
-                                   });
+                                   { return geometry->contains(cell) && field->clears(cell, clear); });
         };
     }
 }  // namespace srm

@@ -90,6 +90,30 @@ namespace srm
             return squared_[geometry_.linear(cell)];
         }
 
+        /** \brief "distance(cell) >= radius" as a comparison of the stored squared distance, for inner loops
+            (clears()). */
+        struct ClearanceTest
+        {
+            /** \brief The least squared distance [cells^2] whose distance() is at least the radius (the largest
+                int64 when none is). */
+            std::int64_t minSquared{0};
+            /** \brief Whether a cell beyond the truncation radius (distance() = maxDistance()) passes. */
+            bool beyondPasses{false};
+        };
+
+        /** \brief The test of clears() for \a radius [m]: clears(cell, clearanceTest(r)) equals distance(cell) >= r
+            for every cell, to the bit (distance() is non-decreasing in the squared distance, and the threshold is
+            found on distance()'s own arithmetic). With \a positive, also distance(cell) > 0.
+            @throw InvalidArgument when \a radius is NaN. */
+        ClearanceTest clearanceTest(double radius, bool positive = false) const;
+
+        /** \brief clearanceTest()'s comparison without the bounds check: \a cell must be inside the grid. */
+        bool clears(const Index &cell, const ClearanceTest &test) const
+        {
+            const std::int64_t d = squared_[geometry_.linear(cell)];
+            return d == kBeyond ? test.beyondPasses : d >= test.minSquared;
+        }
+
         /** \brief The largest squared distance [cells^2] that is stored exactly: floor((maxDistance /
             resolution)^2), or kBeyond - 1 for an infinite maxDistance. */
         std::int64_t truncationSquaredCells() const

@@ -349,3 +349,48 @@ TEST(DistanceField, ZeroSizedGrid)
     field.update([](const Index &) { return true; }, Index(0, 0), Index(1, 1));
     EXPECT_FALSE(field.distanceAt(Position(0.0, 0.0)).has_value());
 }
+
+TEST(DistanceField, ClearsEqualsComparingTheDistanceEvenAtTheBoundaries)
+{
+    std::mt19937 rng(777);
+    for (int trial = 0; trial < 40; ++trial)
+    {
+        const int w = std::uniform_int_distribution<int>(1, 20)(rng);
+        const int h = std::uniform_int_distribution<int>(1, 20)(rng);
+        const double resolution = trial % 2 == 0 ? 0.05 : 0.1;
+        const double maxDistance = trial % 4 == 0 ? std::numeric_limits<double>::infinity()
+                                                  : std::uniform_real_distribution<double>(0.1, 1.5)(rng);
+        Mask mask(makeGeometry(w, h, resolution));
+        std::bernoulli_distribution obstacle(0.15);
+        for (auto &c : mask.cells)
+            c = obstacle(rng) ? 1 : 0;
+        DistanceField field(mask.g, maxDistance);
+        field.compute(std::cref(mask));
+        // Radii: random ones, and every distance the field holds (the boundary cases), and 0, negative, huge.
+        std::vector<double> radii{0.0, -1.0, 1e9, maxDistance, std::numeric_limits<double>::infinity()};
+        for (int k = 0; k < 10; ++k)
+            radii.push_back(std::uniform_real_distribution<double>(0.0, 1.6)(rng));
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+            {
+                const double d = field.distance(Index(x, y));
+                radii.push_back(d);
+                radii.push_back(std::nextafter(d, 0.0));
+                radii.push_back(std::nextafter(d, 1e9));
+            }
+        for (const double r : radii)
+            for (const bool positive : {false, true})
+            {
+                const DistanceField::ClearanceTest test = field.clearanceTest(r, positive);
+                for (int y = 0; y < h; ++y)
+                    for (int x = 0; x < w; ++x)
+                    {
+                        const double d = field.distance(Index(x, y));
+                        ASSERT_EQ(field.clears(Index(x, y), test), d >= r && (!positive || d > 0.0))
+                            << "trial " << trial << ", cell (" << x << ", " << y << "), distance " << d << ", radius "
+                            << r << (positive ? ", positive" : "");
+                    }
+            }
+    }
+    EXPECT_THROW(DistanceField(makeGeometry(2, 2, 0.1), 1.0).clearanceTest(std::nan("")), srm::InvalidArgument);
+}

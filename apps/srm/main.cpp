@@ -112,6 +112,7 @@ namespace
         bool noReference{false};
         double lambda{0.2};
         double decisionLambda{1.0};
+        double planningTime{-1.0};     // < 0: ExplorationOptions' default
         double neighbourRadius{-1.0};  // < 0: the default of ExplorationOptions::roadMap
         int maxNeighbours{-1};
     };
@@ -181,6 +182,8 @@ namespace
         e.decisionLambda = o.decisionLambda;
         e.start = parseStart(o.start);
         e.countComputeTime = !o.noCompute;
+        if (o.planningTime > 0.0)
+            e.planningTime = o.planningTime;
         if (o.neighbourRadius >= 0.0)
             e.roadMap.neighbourRadius = o.neighbourRadius;
         if (o.maxNeighbours >= 0)
@@ -478,6 +481,9 @@ namespace
                         "lambda of the srm strategy's Case 2 decision I(P_opt) exp(-lambda l(P_opt)) [1/m]")
             ->check(CLI::Range(0.0, 100.0))
             ->capture_default_str();
+        cmd->add_option("--planning-time", o.planningTime,
+                        "Wall-clock cap of one path query [s] (the sampling planners use all of it); default 1")
+            ->check(CLI::Range(0.01, 60.0));
         cmd->add_option("--roadmap-neighbour-radius", o.neighbourRadius,
                         "Road-map growth: a new vertex also connects to up to --roadmap-neighbours vertices within this "
                         "distance [m] (0: Alg. 1's single edge only); default 6")

@@ -191,7 +191,9 @@ namespace srm
                 std::vector<std::unique_ptr<PlannerBackend>> out;
                 if (primary.name() != "grid")
                     out.push_back(std::make_unique<GridBackend>(context));
+                // The recovery and the last resort through space not yet observed, always the last two.
                 out.push_back(std::make_unique<GridBackend>(context, GridBackend::Clearance::Execution));
+                out.push_back(std::make_unique<GridBackend>(context, GridBackend::Clearance::ThroughUnknown));
                 return out;
             }
 
@@ -381,18 +383,20 @@ namespace srm
                     if (it != raw.end())
                         return it->second;
                     const auto tp = Clock::now();
-                    // A goal the run's planner led to in vain is planned by the recovery fallback (the last).
+                    // A goal the run's planner led to in vain is planned by the recovery fallback (the last but
+                    // one: makeFallbacks()).
                     const GoalBook::Entry *known = book.find(c.position);
-                    const bool recover = known && known->recovering && level < fallbacks.size();
-                    PlannerBackend *planner = recover ? fallbacks.back().get() : source;
-                    std::size_t next = recover ? fallbacks.size() : level;  // the first fallback to try after it
+                    const std::size_t recovery = fallbacks.size() - 2;
+                    const bool recover = known && known->recovering && level <= recovery;
+                    PlannerBackend *planner = recover ? fallbacks[recovery].get() : source;
+                    std::size_t next = recover ? recovery + 1 : level;  // the first fallback to try after it
                     if (const auto offered = completion.find(c.cluster); !recover && offered != completion.end())
                     {
                         planner = fallbacks[offered->second].get();
                         next = offered->second + 1;
                     }
                     if (recover)
-                        ensureDistances(fallbacks.size() - 1);
+                        ensureDistances(recovery);
                     auto p = planner->plan(position(), c);
                     std::string by = planner->name();
                     // When it fails, the later fallbacks plan to the same goal.

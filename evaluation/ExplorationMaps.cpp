@@ -37,15 +37,16 @@ namespace srm
         bool ExplorationMaps::integrate(const LaserScan &scan)
         {
             const ScanUpdate update = grid_.integrateScan(scan);
-            if (update.obstacleChanges > 0)
-                field_.update([this](const Index &c) { return grid_.state(c) == CellState::Occupied; },
-                              update.obstacleMin, update.obstacleMax);
+            flips_.clear();
             for (const std::uint32_t c : update.changedCells)
             {
-                const std::uint8_t now = code(grid_.state(grid_.geometry().fromLinear(c)));
+                const Index cell = grid_.geometry().fromLinear(c);
+                const std::uint8_t now = code(grid_.state(cell));
                 const std::uint8_t before = states_[c];
                 if (before == now)
                     continue;
+                if ((before == kOccupied) != (now == kOccupied))
+                    flips_.push_back(cell);
                 if (reachable_[c])
                 {
                     if (before == kUnknown)
@@ -55,6 +56,9 @@ namespace srm
                 }
                 states_[c] = now;
             }
+            // The distance field where obstacles appeared or went (a window per group of changed cells).
+            if (!flips_.empty())
+                field_.update([this](const Index &c) { return grid_.state(c) == CellState::Occupied; }, flips_);
             roadMap_.grow(scan, growCheck_, uniform_, growth_, EdgeValidity::Unchecked);
             semantic_.update(grid_, roadMap_);
             bool newRoom = false;

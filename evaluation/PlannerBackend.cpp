@@ -92,7 +92,16 @@ namespace srm
 
         std::string GridBackend::name() const
         {
-            return clearance_ == Clearance::Planning ? "grid" : "grid-recovery";
+            switch (clearance_)
+            {
+                case Clearance::Planning:
+                    return "grid";
+                case Clearance::Execution:
+                    return "grid-recovery";
+                case Clearance::ThroughUnknown:
+                    break;
+            }
+            return "grid-unknown";
         }
 
         bool GridBackend::computeDistances(const Position &robot, bool /*relaxed*/)
@@ -121,7 +130,12 @@ namespace srm
                 return true;
             const double radius = planning ? context_->planRadius() : context_->execRadius();
             const DistanceField::ClearanceTest clear = field.clearanceTest(radius);
-            auto passable = [&](const Index &c) { return grid.state(c) == CellState::Free && field.clears(c, clear); };
+            const bool unknownToo = clearance_ == Clearance::ThroughUnknown;
+            auto passable = [&](const Index &c)
+            {
+                const CellState s = grid.state(c);
+                return (s == CellState::Free || (unknownToo && s == CellState::Unknown)) && field.clears(c, clear);
+            };
             if (planning)
                 search_->run({g.linear(*startCell)}, passable);
             else

@@ -28,14 +28,19 @@ namespace srm
         struct Envelope
         {
             /** \brief Locations of the parabolas of the lower envelope. */
-            std::vector<int> v;
+            std::vector<int> &v;
             /** \brief Left boundary of parabola k's interval, as the fraction zNum[k] / zDen[k] (zDen > 0);
                 entry 0 stands for -infinity and is never read. */
-            std::vector<std::int64_t> zNum;
-            std::vector<std::int64_t> zDen;
+            std::vector<std::int64_t> &zNum;
+            std::vector<std::int64_t> &zDen;
 
-            explicit Envelope(std::size_t n) : v(n), zNum(n), zDen(n)
+            /** Over the caller's buffers (kept between calls), sized for lines of up to \a n cells. */
+            Envelope(std::size_t n, std::vector<int> &v_, std::vector<std::int64_t> &num, std::vector<std::int64_t> &den)
+              : v(v_), zNum(num), zDen(den)
             {
+                v.resize(std::max(n, v.size()));
+                zNum.resize(v.size());
+                zDen.resize(v.size());
             }
 
             /** \brief out[q] = min_p f[p] + (q - p)^2 over p with f[p] != kNone, for q in [0, n); kNone everywhere
@@ -156,42 +161,132 @@ namespace srm
         computeWindow(isObstacle, s0, s1, t0, t1);
     }
 
+    void DistanceField::update(const ObstacleTest &isObstacle, const std::vector<Index> &changed)
+    {
+        if (changed.empty() || geometry_.width == 0 || geometry_.height == 0)
+            return;
+        const Index last(geometry_.width - 1, geometry_.height - 1);
+        // The cost of a window update, in source cells (the box grown by 2R, clipped to the grid).
+        auto cost = [&](const Index &b0, const Index &b1)
+        {
+            const Index s0 = (b0 - 2 * margin_).max(Index(0, 0));
+            const Index s1 = (b1 + 2 * margin_).min(last);
+            return static_cast<std::int64_t>(s1.x() - s0.x() + 1) * static_cast<std::int64_t>(s1.y() - s0.y() + 1);
+        };
+        Index lo = changed.front(), hi = changed.front();
+        for (const Index &c : changed)
+        {
+            lo = lo.min(c);
+            hi = hi.max(c);
+        }
+        lo = lo.max(Index(0, 0));
+        hi = hi.min(last);
+        if ((lo > hi).any())
+            return;
+        // The changed cells by tile (side 2R, at least 16 cells), each tile with the box of its changed cells.
+        const int side = std::max(16, 2 * margin_);
+        const int tilesX = (geometry_.width + side - 1) / side;
+        tileBoxes_.clear();
+        for (const Index &c : changed)
+        {
+            if (!geometry_.contains(c))
+                continue;
+            const std::int64_t t = static_cast<std::int64_t>(c.y() / side) * tilesX + c.x() / side;
+            tileBoxes_.push_back({t, c, c});
+        }
+        std::sort(tileBoxes_.begin(), tileBoxes_.end(),
+                  [](const TileBox &a, const TileBox &b) { return a.tile < b.tile; });
+        std::size_t boxes = 0;
+        for (std::size_t k = 0; k < tileBoxes_.size(); ++k)
+        {
+            if (boxes > 0 && tileBoxes_[boxes - 1].tile == tileBoxes_[k].tile)
+            {
+                tileBoxes_[boxes - 1].min = tileBoxes_[boxes - 1].min.min(tileBoxes_[k].min);
+                tileBoxes_[boxes - 1].max = tileBoxes_[boxes - 1].max.max(tileBoxes_[k].max);
+            }
+            else
+                tileBoxes_[boxes++] = tileBoxes_[k];
+        }
+        tileBoxes_.resize(boxes);
+        std::int64_t tiled = 0;
+        for (const TileBox &b : tileBoxes_)
+            tiled += cost(b.min, b.max);
+        // One window over the whole box, or one per tile when that is cheaper (sparse changes: a few cells here
+        // and there). Each window update is exact on its own (see update()), so any cover of the changed cells
+        // gives the field compute() would.
+        if (tiled >= cost(lo, hi))
+        {
+            update(isObstacle, lo, hi);
+            return;
+        }
+        for (const TileBox &b : tileBoxes_)
+            update(isObstacle, b.min, b.max);
+    }
+
     void DistanceField::computeWindow(const ObstacleTest &isObstacle, const Index &s0, const Index &s1, const Index &t0,
                                       const Index &t1)
     {
         const int sw = s1.x() - s0.x() + 1;
         const int sh = s1.y() - s0.y() + 1;
         const int th = t1.y() - t0.y() + 1;
+        const int ty0 = t0.y() - s0.y();  // first target row, in source rows
         const auto usw = static_cast<std::size_t>(sw);
 
         // Obstacles of the source box, read row by row (the order of the grid's storage).
-        std::vector<std::uint8_t> obstacle(usw * static_cast<std::size_t>(sh));
+        std::vector<std::uint8_t> &obstacle = obstacleScratch_;
+        obstacle.resize(usw * static_cast<std::size_t>(sh));
         for (int y = 0; y < sh; ++y)
             for (int x = 0; x < sw; ++x)
                 obstacle[static_cast<std::size_t>(y) * usw + static_cast<std::size_t>(x)] =
                     isObstacle(Index(s0.x() + x, s0.y() + y)) ? 1 : 0;
 
-        Envelope envelope(static_cast<std::size_t>(std::max(sw, sh)));
-        std::vector<std::int64_t> f(static_cast<std::size_t>(std::max(sw, sh)));
-        std::vector<std::int64_t> out(f.size());
-
         // Pass 1, columns: squared vertical distance to the nearest obstacle of the column, for the target rows.
-        // Values past the truncation can only give totals past it too, so they are dropped here already.
-        std::vector<std::int64_t> column(usw * static_cast<std::size_t>(th));
-        for (int x = 0; x < sw; ++x)
+        // Along a column the sources are points (0 at an obstacle, none elsewhere), so the lower envelope of
+        // parabolas is the square of the distance to the nearest obstacle above or below: two sweeps, done row by
+        // row for all columns at once. Values past the truncation can only give totals past it too, so they are
+        // dropped here already.
+        constexpr int kNoRow = std::numeric_limits<int>::min() / 4;
+        std::vector<std::int64_t> &column = columnScratch_;
+        column.resize(usw * static_cast<std::size_t>(th));
+        std::vector<int> &nearest = rowScratch_;
+        nearest.assign(usw, kNoRow);  // per column, the last obstacle row seen by the sweep
+        auto squaredOrNone = [&](int gap)
         {
-            for (int y = 0; y < sh; ++y)
-                f[static_cast<std::size_t>(y)] =
-                    obstacle[static_cast<std::size_t>(y) * usw + static_cast<std::size_t>(x)] != 0 ? 0 : kNone;
-            envelope.transform(f.data(), sh, out.data());
-            for (int y = 0; y < th; ++y)
+            const std::int64_t d = static_cast<std::int64_t>(gap) * gap;
+            return d > limitSq_ ? kNone : d;
+        };
+        for (int y = 0; y < sh; ++y)
+        {
+            const std::uint8_t *row = obstacle.data() + static_cast<std::size_t>(y) * usw;
+            const bool target = y >= ty0 && y < ty0 + th;
+            std::int64_t *out = target ? column.data() + static_cast<std::size_t>(y - ty0) * usw : nullptr;
+            for (std::size_t x = 0; x < usw; ++x)
             {
-                const std::int64_t d = out[static_cast<std::size_t>(t0.y() - s0.y() + y)];
-                column[static_cast<std::size_t>(y) * usw + static_cast<std::size_t>(x)] = d > limitSq_ ? kNone : d;
+                if (row[x] != 0)
+                    nearest[x] = y;
+                if (out)
+                    out[x] = nearest[x] == kNoRow ? kNone : squaredOrNone(y - nearest[x]);
+            }
+        }
+        nearest.assign(usw, kNoRow);
+        for (int y = sh - 1; y >= ty0; --y)
+        {
+            const std::uint8_t *row = obstacle.data() + static_cast<std::size_t>(y) * usw;
+            const bool target = y < ty0 + th;
+            std::int64_t *out = target ? column.data() + static_cast<std::size_t>(y - ty0) * usw : nullptr;
+            for (std::size_t x = 0; x < usw; ++x)
+            {
+                if (row[x] != 0)
+                    nearest[x] = y;
+                if (out && nearest[x] != kNoRow)
+                    out[x] = std::min(out[x], squaredOrNone(nearest[x] - y));
             }
         }
 
         // Pass 2, rows of the column result, for the target columns.
+        Envelope envelope(usw, envelopeV_, envelopeNum_, envelopeDen_);
+        std::vector<std::int64_t> &out = outScratch_;
+        out.resize(usw);
         for (int y = 0; y < th; ++y)
         {
             envelope.transform(column.data() + static_cast<std::size_t>(y) * usw, sw, out.data());

@@ -70,6 +70,12 @@ namespace srm
             @throw InvalidArgument when changedMin exceeds changedMax in x or y. */
         void update(const ObstacleTest &isObstacle, const Index &changedMin, const Index &changedMax);
 
+        /** \brief As update(isObstacle, box) after the obstacle flag of the cells \a changed flipped (cells outside
+            the grid are ignored): one window over their bounding box, or, when cheaper, one per tile of side 2R
+            (at least 16 cells) over the box of the tile's changed cells, so that a few changes far apart cost a few
+            small windows. The result is exactly what compute() would give. */
+        void update(const ObstacleTest &isObstacle, const std::vector<Index> &changed);
+
         /** \brief Distance from the centre of \a cell to the centre of the nearest obstacle cell [m]: 0 for an
             obstacle cell, maxDistance() when no obstacle is within maxDistance.
             @throw InvalidArgument when \a cell is outside the grid. */
@@ -149,6 +155,20 @@ namespace srm
         int margin_;
         /** \brief Squared distance per cell [cells^2], row-major; kBeyond past the truncation. */
         std::vector<std::int64_t> squared_;
+
+        /** \brief Scratch of update() and computeWindow(), kept so that updates do not allocate. */
+        struct TileBox
+        {
+            std::int64_t tile;
+            Index min, max;
+        };
+        std::vector<TileBox> tileBoxes_;
+        std::vector<std::uint8_t> obstacleScratch_;
+        std::vector<std::int64_t> columnScratch_;
+        std::vector<int> rowScratch_;
+        std::vector<std::int64_t> outScratch_;
+        std::vector<int> envelopeV_;
+        std::vector<std::int64_t> envelopeNum_, envelopeDen_;
     };
 }  // namespace srm
 

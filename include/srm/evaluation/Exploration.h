@@ -42,6 +42,9 @@ namespace srm
               1 / scanRate s of travel. After every scan the remaining path is checked; the loop decides again when
               the path is done or blocked, the target no longer promises information, or (for the SRM strategy) a
               new room appears.
+            When the planner offers no candidate, the grid offers them: at the planning clearance, then at the
+            execution clearance ("grid-recovery"), then through cells not yet observed ("grid-unknown", the last
+            resort for clusters reachable only that way: GridBackend::Clearance::ThroughUnknown).
             A goal the planner cannot reach, or that keeps failing to make the map grow (maxAttempts), is
             blacklisted. The run ends when no candidate is left (finished), at the mission time or decision limit,
             or when stuckDecisions decisions in a row did not make the map grow.

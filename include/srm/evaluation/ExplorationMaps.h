@@ -91,6 +91,7 @@ namespace srm
             std::size_t reachableCount_{0};
             std::size_t reachableSeen_{0};
             std::vector<std::uint8_t> states_;  // last known state per cell (Unknown / Free / Occupied)
+            std::vector<Index> flips_;          // scratch: cells whose obstacle flag the last scan flipped
             std::set<int> rooms_;
         };
     }  // namespace evaluation

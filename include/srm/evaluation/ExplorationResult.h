@@ -46,7 +46,7 @@ namespace srm
             std::size_t clusters{0};   ///< frontier clusters detected
             std::string reason;        ///< the strategy's reason
             /** \brief The backend whose goal the chosen candidate was (PlannerBackend::name()): the run's planner, or
-                a fallback, "grid" or "grid-recovery", when it offered no candidate at all, or "grid" when the run's
+                a fallback, "grid", "grid-recovery" or "grid-unknown", when it offered no candidate at all, or "grid" when the run's
                 planner had no goal for the chosen cluster (the grid at the planning clearance completes its
                 candidates). */
             std::string candidatesFrom;

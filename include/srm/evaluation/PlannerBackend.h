@@ -112,7 +112,14 @@ namespace srm
 
             With Clearance::Execution (the loop's recovery, when no goal is found with the planning clearance) the
             search and the shortcut use the execution clearance: the robot still fits, without the margin kept
-            against range noise; it is named "grid-recovery". */
+            against range noise; it is named "grid-recovery".
+
+            With Clearance::ThroughUnknown (the loop's last resort) the search also enters Unknown cells, at the
+            execution clearance, as the validity checker and the motion validator do (they count only Occupied cells
+            as obstacles): it offers the clusters that are reachable only through space not yet observed (a wall's
+            stretch never hit by the laser, a streak of free cells behind it). The robot drives there, scanning on
+            the way, and the path follower stops it as soon as a scan shows the way blocked; it is named
+            "grid-unknown". */
         class GridBackend : public PlannerBackend
         {
         public:
@@ -120,7 +127,8 @@ namespace srm
             enum class Clearance
             {
                 Planning,
-                Execution
+                Execution,
+                ThroughUnknown
             };
             explicit GridBackend(PlanningContext &context, Clearance clearance = Clearance::Planning);
             std::string name() const override;

@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -268,6 +269,64 @@ TEST(DistanceField, UpdateMatchesFullComputeUnderRandomEdits)
                 return;
         }
     }
+}
+
+TEST(DistanceField, UpdateByChangedCellsMatchesFullCompute)
+{
+    // Flips scattered over a large grid (one window per tile is cheaper) and flips packed in one area (one window
+    // over their box), cells outside the grid ignored: every update gives what compute() gives.
+    std::mt19937 rng(77);
+    const GridGeometry g = makeGeometry(230, 170, 0.05);
+    for (const double maxDistance : {0.3, 1.0, 3.0})
+    {
+        Mask mask(g);
+        std::bernoulli_distribution initial(0.05);
+        for (auto &cell : mask.cells)
+            cell = initial(rng) ? 1 : 0;
+        DistanceField incremental(g, maxDistance);
+        incremental.compute(std::cref(mask));
+        for (int step = 0; step < 40; ++step)
+        {
+            std::vector<Index> changed;
+            const bool scattered = step % 2 == 0;
+            std::uniform_int_distribution<int> count(1, scattered ? 12 : 80);
+            std::uniform_int_distribution<int> px(-2, g.width + 1), py(-2, g.height + 1), near(-6, 6);
+            const Index centre(px(rng), py(rng));
+            for (int k = count(rng); k > 0; --k)
+            {
+                const Index c = scattered ? Index(px(rng), py(rng)) : Index(centre.x() + near(rng), centre.y() + near(rng));
+                changed.push_back(c);
+                if (g.contains(c))
+                    mask.set(c, !mask(c));
+            }
+            incremental.update(std::cref(mask), changed);
+            DistanceField full(g, maxDistance);
+            full.compute(std::cref(mask));
+            expectSameField(incremental, fieldOf(full),
+                            "max " + std::to_string(maxDistance) + " step " + std::to_string(step));
+            if (HasFailure())
+                return;
+        }
+    }
+    // An empty list changes nothing and asks nothing.
+    DistanceField field(g, 0.5);
+    field.update([](const Index &) -> bool { throw std::logic_error("asked"); }, std::vector<Index>{});
+    EXPECT_EQ(field.distanceSquaredCells(Index(3, 3)), DistanceField::kBeyond);
+}
+
+TEST(DistanceField, UpdateByChangedCellsUsesSmallWindowsForScatteredChanges)
+{
+    const GridGeometry g = makeGeometry(400, 400, 0.1);
+    DistanceField field(g, 0.5);  // 5 cells: a window of 21 x 21 source cells per isolated change
+    int calls = 0;
+    field.update(
+        [&](const Index &)
+        {
+            ++calls;
+            return false;
+        },
+        std::vector<Index>{Index(20, 20), Index(380, 380)});
+    EXPECT_EQ(calls, 2 * 21 * 21);  // not the 381 x 381 box
 }
 
 TEST(DistanceField, UpdateQueriesOnlyTheSourceWindow)

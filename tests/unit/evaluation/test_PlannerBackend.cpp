@@ -165,6 +165,64 @@ TEST(GridBackend, PlansAValidShortcutPathThroughTheDoor)
     EXPECT_FALSE(shut.plan(kRobot, target));
 }
 
+TEST(GridBackend, ThroughUnknownReachesWhatOnlyUnobservedCellsLeadTo)
+{
+    // The door's cells never observed: beyond it is reached only through Unknown cells.
+    MapFile unseenDoor = srm::test::roomWithDoor(true);
+    for (int y = 20; y < 40; ++y)
+        for (int x = 37; x < 44; ++x)
+            if (x != 40 || (y >= 24 && y < 36))
+                unseenDoor.data[unseenDoor.geometry.linear(Index(x, y))] = -1;
+    KnownMap map(unseenDoor);
+    const GridGeometry &g = map.grid.geometry();
+    ASSERT_EQ(map.grid.state(*g.worldToCell(Position(2.02, 1.5))), CellState::Unknown);
+    const FrontierCluster cluster = column(g, 60, 10, 50);  // beyond the door, x = 3.0 m
+    const std::size_t beyond = g.linear(*g.worldToCell(Position(3.0, 0.8)));
+
+    GridBackend planning(map.context), recovery(map.context, GridBackend::Clearance::Execution);
+    GridBackend unknown(map.context, GridBackend::Clearance::ThroughUnknown);
+    EXPECT_EQ(planning.name(), "grid");
+    EXPECT_EQ(recovery.name(), "grid-recovery");
+    EXPECT_EQ(unknown.name(), "grid-unknown");
+    for (GridBackend *b : {&planning, &recovery})
+    {
+        b->computeDistances(kRobot, false);
+        EXPECT_FALSE(std::isfinite(b->distance(beyond))) << b->name();
+        EXPECT_FALSE(b->goalFor(cluster, everything()).goal) << b->name();
+    }
+    unknown.computeDistances(kRobot, false);
+    // Independent: GridSearch over the cells that are not Occupied and keep the execution clearance.
+    GridSearch search(g);
+    search.run({g.linear(*g.worldToCell(kRobot))}, [&](const Index &c)
+               { return map.grid.state(c) != CellState::Occupied && map.field.distance(c) >= map.context.execRadius(); });
+    EXPECT_TRUE(std::isfinite(unknown.distance(beyond)));
+    for (int y = 0; y < g.height; y += 3)
+        for (int x = 0; x < g.width; x += 3)
+        {
+            const std::size_t c = g.linear(Index(x, y));
+            EXPECT_EQ(std::isfinite(unknown.distance(c)), std::isfinite(search.distance(c))) << x << ", " << y;
+        }
+    const GoalChoice choice = unknown.goalFor(cluster, everything());
+    ASSERT_TRUE(choice.goal);
+    const auto path = unknown.plan(kRobot, *choice.goal);
+    ASSERT_TRUE(path);
+    EXPECT_EQ(path->front(), kRobot);
+    EXPECT_LT((path->back() - choice.goal->position).norm(), 0.05);
+    // Through the unobserved door, valid on the map as it really is (door open), and never in an Occupied cell.
+    KnownMap truth;
+    EXPECT_EQ(truth.invalidSamples(*path), 0u);
+    bool crossesUnknown = false;
+    for (std::size_t k = 0; k + 1 < path->size(); ++k)
+        for (int s = 0; s <= 100; ++s)
+        {
+            const Position p = (*path)[k] + ((*path)[k + 1] - (*path)[k]) * (s / 100.0);
+            const CellState st = map.grid.state(*g.worldToCell(p));
+            EXPECT_NE(st, CellState::Occupied);
+            crossesUnknown = crossesUnknown || st == CellState::Unknown;
+        }
+    EXPECT_TRUE(crossesUnknown);
+}
+
 TEST(SamplingBackend, PlansValidPathsAndEqualSeedsGiveEqualPaths)
 {
     planners::TargetCandidate target;

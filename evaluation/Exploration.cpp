@@ -161,7 +161,7 @@ namespace srm
               , laser(o.laser, o.seed)
               , rng(o.seed * 2654435761u + 97u)
               , maps(OccupancyGrid(w.geometry(), o.sensorModel),
-                     std::max(1.0, planRadius + 2.0 * w.geometry().resolution), planRadius + options.growthMargin,
+                     fieldRange(w, planRadius, options), planRadius + options.growthMargin,
                      options.roadMap, makeLabeller(w, o),
                      reachableFreeCells(w, Position(start.x, start.y), options.robot.radius),
                      [this] { return rng.uniform01(); })
@@ -195,6 +195,14 @@ namespace srm
                 out.push_back(std::make_unique<GridBackend>(context, GridBackend::Clearance::Execution));
                 out.push_back(std::make_unique<GridBackend>(context, GridBackend::Clearance::ThroughUnknown));
                 return out;
+            }
+
+            /** How far the distance field of M_o must reach [m]: the largest clearance asked of it (the planning
+                radius, the road map's growth check) and two cells, so that every test against a radius is exact.
+                Nothing asks for more, and the field's updates cost (box + 4 range)^2 cells. */
+            static double fieldRange(const World &w, double planRadius, const ExplorationOptions &o)
+            {
+                return std::max(planRadius, planRadius + o.growthMargin) + 2.0 * w.geometry().resolution;
             }
 
             static BackendOptions backendOptions(const ExplorationOptions &o)

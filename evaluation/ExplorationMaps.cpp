@@ -29,6 +29,9 @@ namespace srm
           , reachable_(std::move(reachable))
           , states_(grid_.geometry().cellCount(), kUnknown)
         {
+            // The codes follow the grid from here on (integrate()); the distance field reads its obstacles there.
+            for (std::size_t c = 0; c < states_.size(); ++c)
+                states_[c] = code(grid_.state(grid_.geometry().fromLinear(c)));
             growCheck_ = makeGridSegmentChecker(grid_, field_, growthRadius);
             for (const std::uint8_t r : reachable_)
                 reachableCount_ += r;
@@ -58,7 +61,7 @@ namespace srm
             }
             // The distance field where obstacles appeared or went (a window per group of changed cells).
             if (!flips_.empty())
-                field_.update([this](const Index &c) { return grid_.state(c) == CellState::Occupied; }, flips_);
+                field_.update(DistanceField::ObstacleMask{&states_, kOccupied}, flips_);
             roadMap_.grow(scan, growCheck_, uniform_, growth_, EdgeValidity::Unchecked);
             semantic_.update(grid_, roadMap_);
             bool newRoom = false;

@@ -141,7 +141,8 @@ namespace srm
         computeWindow(isObstacle, Index(0, 0), hi, Index(0, 0), hi);
     }
 
-    void DistanceField::update(const ObstacleTest &isObstacle, const Index &changedMin, const Index &changedMax)
+    template <class Read>
+    void DistanceField::updateBox(const Read &isObstacle, const Index &changedMin, const Index &changedMax)
     {
         if ((changedMin > changedMax).any())
             throw InvalidArgument("DistanceField::update: changedMin " + indexString(changedMin) +
@@ -161,7 +162,8 @@ namespace srm
         computeWindow(isObstacle, s0, s1, t0, t1);
     }
 
-    void DistanceField::update(const ObstacleTest &isObstacle, const std::vector<Index> &changed)
+    template <class Read>
+    void DistanceField::updateCells(const Read &isObstacle, const std::vector<Index> &changed)
     {
         if (changed.empty() || geometry_.width == 0 || geometry_.height == 0)
             return;
@@ -216,14 +218,37 @@ namespace srm
         // gives the field compute() would.
         if (tiled >= cost(lo, hi))
         {
-            update(isObstacle, lo, hi);
+            updateBox(isObstacle, lo, hi);
             return;
         }
         for (const TileBox &b : tileBoxes_)
-            update(isObstacle, b.min, b.max);
+            updateBox(isObstacle, b.min, b.max);
     }
 
-    void DistanceField::computeWindow(const ObstacleTest &isObstacle, const Index &s0, const Index &s1, const Index &t0,
+    void DistanceField::update(const ObstacleTest &isObstacle, const Index &changedMin, const Index &changedMax)
+    {
+        updateBox(isObstacle, changedMin, changedMax);
+    }
+
+    void DistanceField::update(const ObstacleTest &isObstacle, const std::vector<Index> &changed)
+    {
+        updateCells(isObstacle, changed);
+    }
+
+    void DistanceField::update(const ObstacleMask &mask, const std::vector<Index> &changed)
+    {
+        if (mask.codes == nullptr || mask.codes->size() != geometry_.cellCount())
+            throw InvalidArgument("DistanceField::update: the obstacle mask has " +
+                                  std::to_string(mask.codes ? mask.codes->size() : 0) + " cells, the grid " +
+                                  std::to_string(geometry_.cellCount()));
+        const std::uint8_t *codes = mask.codes->data();
+        const std::uint8_t obstacle = mask.obstacle;
+        const GridGeometry &g = geometry_;
+        updateCells([codes, obstacle, &g](const Index &c) { return codes[g.linear(c)] == obstacle; }, changed);
+    }
+
+    template <class Read>
+    void DistanceField::computeWindow(const Read &isObstacle, const Index &s0, const Index &s1, const Index &t0,
                                       const Index &t1)
     {
         const int sw = s1.x() - s0.x() + 1;

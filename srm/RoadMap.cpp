@@ -289,6 +289,7 @@ namespace srm
         Impl &m = impl();
         m.graph.clear();
         m.rtree.clear();
+        m.buckets = Impl::Buckets();
         m.component.clear();
         m.componentsDirty = true;
         m.g.clear();

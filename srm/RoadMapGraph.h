@@ -21,6 +21,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -154,6 +155,59 @@ namespace srm
         Graph graph;
         RTree rtree;
 
+        /** \brief The vertices by square bucket of side `side` (0: not built yet), for addCandidate()'s test of the
+            nearest vertex within minVertexDistance (the common case of Alg. 1: a candidate where the map is already
+            dense), which an R-tree's incremental nearest query answers at several times the cost. */
+        struct Buckets
+        {
+            double side{0.0};
+            std::unordered_map<std::int64_t, std::vector<std::size_t>> cells;
+
+            /** The bucket key of \a p, or nothing when its bucket coordinates would not fit 31 bits. */
+            std::optional<std::int64_t> key(const Position &p, int dx = 0, int dy = 0) const
+            {
+                const double bx = std::floor(p.x() / side) + dx, by = std::floor(p.y() / side) + dy;
+                if (!(std::abs(bx) < 1e9 && std::abs(by) < 1e9))
+                    return std::nullopt;
+                return static_cast<std::int64_t>(bx) * 4294967296LL + static_cast<std::int64_t>(by);
+            }
+        };
+        Buckets buckets;
+
+        /** \brief (Re)build the buckets with side \a side. */
+        void bucketVertices(double side)
+        {
+            buckets.side = side;
+            buckets.cells.clear();
+            for (std::size_t v = 0; v < size(); ++v)
+                if (const auto k = buckets.key(position(v)))
+                    buckets.cells[*k].push_back(v);
+        }
+
+        /** \brief The vertex nearest to \a p when one lies nearer than \a radius, which must not exceed the buckets'
+            side (the 3 x 3 buckets around p hold every such vertex); nothing otherwise, or when p is too far out. */
+        std::optional<std::pair<std::size_t, double>> nearestWithin(const Position &p, double radius) const
+        {
+            std::optional<std::pair<std::size_t, double>> best;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                {
+                    const auto k = buckets.key(p, dx, dy);
+                    if (!k)
+                        return std::nullopt;
+                    const auto it = buckets.cells.find(*k);
+                    if (it == buckets.cells.end())
+                        continue;
+                    for (const std::size_t v : it->second)
+                    {
+                        const double d = (position(v) - p).norm();
+                        if (d < radius && (!best || d < best->second || (d == best->second && v < best->first)))
+                            best = std::make_pair(v, d);
+                    }
+                }
+            return best;
+        }
+
         /** \brief Union-find over vertices by the non-Invalid edges; rebuilt lazily after an edge deletion. */
         mutable std::vector<std::size_t> component;
         mutable bool componentsDirty{true};
@@ -242,6 +296,9 @@ namespace srm
             attributes.position = p;
             const std::size_t id = boost::add_vertex(attributes, graph);
             rtree.insert(RTreeValue(toPoint(p), id));
+            if (buckets.side > 0.0)
+                if (const auto k = buckets.key(p))
+                    buckets.cells[*k].push_back(id);
             if (!componentsDirty)
                 component.push_back(id);
             record(RoadMapChange::Kind::VertexAdded, id, id);

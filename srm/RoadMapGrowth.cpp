@@ -109,6 +109,31 @@ namespace srm
             ++stats.droppedNoConnection;
             return std::nullopt;
         }
+        // The common case first: the nearest vertex lies within minVertexDistance and sees p, so p is dropped as
+        // too close, exactly as the loop below would find (its first vertex is that one), with the same counts.
+        // When that vertex does not see p, the loop goes on from the next one.
+        std::optional<std::size_t> blockedNearest;
+        if (params.minVertexDistance > 0.0)
+        {
+            if (buckets.side != params.minVertexDistance)
+                bucketVertices(params.minVertexDistance);
+            if (const auto near = nearestWithin(p, params.minVertexDistance);
+                near && near->second <= params.maxEdgeLength)
+            {
+                bool free = true;
+                if (check)
+                {
+                    ++stats.segmentChecks;
+                    free = check(position(near->first), p);
+                }
+                if (free)
+                {
+                    ++stats.droppedTooClose;
+                    return std::nullopt;
+                }
+                blockedNearest = near->first;
+            }
+        }
         const Point q = toPoint(p);
         for (auto it = rtree.qbegin(bgi::nearest(q, static_cast<unsigned>(attempts))); it != rtree.qend(); ++it)
         {
@@ -116,6 +141,8 @@ namespace srm
             const double d = (position(id) - p).norm();
             if (d > params.maxEdgeLength)
                 break;  // nearest first: every later vertex is farther
+            if (blockedNearest && id == *blockedNearest)
+                continue;  // checked above
             bool free = true;
             if (check)
             {

@@ -76,6 +76,18 @@ namespace srm
             small windows. The result is exactly what compute() would give. */
         void update(const ObstacleTest &isObstacle, const std::vector<Index> &changed);
 
+        /** \brief Obstacles as a per-cell code array: a cell is an obstacle when its code (by linear index) equals
+            \a obstacle. Read inline, without a call per cell. */
+        struct ObstacleMask
+        {
+            const std::vector<std::uint8_t> *codes{nullptr};
+            std::uint8_t obstacle{1};
+        };
+
+        /** \brief update(isObstacle, changed) with the obstacles of \a mask.
+            @throw InvalidArgument when the mask does not have one code per cell of the grid. */
+        void update(const ObstacleMask &mask, const std::vector<Index> &changed);
+
         /** \brief Distance from the centre of \a cell to the centre of the nearest obstacle cell [m]: 0 for an
             obstacle cell, maxDistance() when no obstacle is within maxDistance.
             @throw InvalidArgument when \a cell is outside the grid. */
@@ -142,8 +154,12 @@ namespace srm
     private:
         /** \brief Recompute the cells of the target box [t0, t1] from the obstacles of the source box [s0, s1]
             (both inside the grid, target inside source). */
-        void computeWindow(const ObstacleTest &isObstacle, const Index &s0, const Index &s1, const Index &t0,
-                           const Index &t1);
+        template <class Read>
+        void computeWindow(const Read &isObstacle, const Index &s0, const Index &s1, const Index &t0, const Index &t1);
+        template <class Read>
+        void updateBox(const Read &isObstacle, const Index &changedMin, const Index &changedMax);
+        template <class Read>
+        void updateCells(const Read &isObstacle, const std::vector<Index> &changed);
 
         void checkInside(const Index &cell) const;
 

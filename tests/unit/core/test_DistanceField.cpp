@@ -314,6 +314,37 @@ TEST(DistanceField, UpdateByChangedCellsMatchesFullCompute)
     EXPECT_EQ(field.distanceSquaredCells(Index(3, 3)), DistanceField::kBeyond);
 }
 
+TEST(DistanceField, UpdateFromAnObstacleMaskEqualsTheSameUpdateFromAPredicate)
+{
+    std::mt19937 rng(5);
+    const GridGeometry g = makeGeometry(90, 70, 0.05);
+    std::vector<std::uint8_t> codes(g.cellCount(), 0);  // 0 unknown, 1 free, 2 occupied
+    auto isObstacle = [&](const Index &c) { return codes[g.linear(c)] == 2; };
+    DistanceField byMask(g, 1.0), byPredicate(g, 1.0);
+    std::uniform_int_distribution<int> px(0, g.width - 1), py(0, g.height - 1), code(0, 2);
+    for (int step = 0; step < 30; ++step)
+    {
+        std::vector<Index> changed;
+        for (int k = 0; k < 25; ++k)
+        {
+            const Index c(px(rng), py(rng));
+            codes[g.linear(c)] = static_cast<std::uint8_t>(code(rng));
+            changed.push_back(c);
+        }
+        byMask.update(DistanceField::ObstacleMask{&codes, 2}, changed);
+        byPredicate.update(isObstacle, changed);
+        expectSameField(byMask, fieldOf(byPredicate), "step " + std::to_string(step));
+        if (HasFailure())
+            return;
+    }
+    DistanceField full(g, 1.0);
+    full.compute(isObstacle);
+    expectSameField(byMask, fieldOf(full), "against compute()");
+    const std::vector<std::uint8_t> wrongSize(10, 0);
+    EXPECT_THROW(byMask.update(DistanceField::ObstacleMask{&wrongSize, 2}, {Index(1, 1)}), srm::InvalidArgument);
+    EXPECT_THROW(byMask.update(DistanceField::ObstacleMask{}, {Index(1, 1)}), srm::InvalidArgument);
+}
+
 TEST(DistanceField, UpdateByChangedCellsUsesSmallWindowsForScatteredChanges)
 {
     const GridGeometry g = makeGeometry(400, 400, 0.1);

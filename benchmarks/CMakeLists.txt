@@ -74,13 +74,28 @@ if(SRM_BUILD_TESTS)
         smoke_bench_path_optimization_bad_map PROPERTIES LABELS benchmark-smoke TIMEOUT 300)
     add_test(NAME smoke_bench_exploration COMMAND bench_exploration --maps map1 --seeds 1 --strategies srm,nearest
         --quiet --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke_exploration.csv)
+    # --ompl-log through Debian's ompl_benchmark_statistics: the database rows are the runs of the CSV.
+    add_test(NAME smoke_bench_exploration_ompl_log COMMAND /usr/bin/python3
+        ${PROJECT_SOURCE_DIR}/tests/cli/check_exploration_log.py $<TARGET_FILE:bench_exploration>
+        ${PROJECT_SOURCE_DIR}/scripts/ompl_benchmark_db.sh ${CMAKE_CURRENT_BINARY_DIR}/smoke_exploration_ompl_log)
+    # --shard: the merged shards' database rows are one process's (tests/cli/check_shards.py).
+    add_test(NAME smoke_bench_exploration_shards COMMAND /usr/bin/python3
+        ${PROJECT_SOURCE_DIR}/tests/cli/check_shards.py $<TARGET_FILE:bench_exploration> ${PROJECT_SOURCE_DIR}/scripts
+        ${CMAKE_CURRENT_BINARY_DIR}/smoke_exploration_shards)
+    add_test(NAME smoke_bench_exploration_bad_shard COMMAND bench_exploration --maps map1 --shard 3/2)
     add_test(NAME smoke_bench_exploration_bad_option COMMAND bench_exploration --strategies srm,frontier)
+    add_test(NAME smoke_bench_exploration_bad_map COMMAND bench_exploration --maps map1,nowhere.png)
+    add_test(NAME smoke_bench_exploration_ompl_log_is_a_file COMMAND bench_exploration --maps map1
+        --ompl-log ${PROJECT_SOURCE_DIR}/CMakeLists.txt)
     add_test(NAME smoke_bench_exploration_help COMMAND bench_exploration --help)
     add_test(NAME smoke_bench_exploration_bad_seeds COMMAND bench_exploration --seeds -3)
     add_test(NAME smoke_bench_exploration_bad_resolution COMMAND bench_exploration --resolution nan)
     set_tests_properties(smoke_bench_exploration_bad_option smoke_bench_exploration_bad_seeds
-        smoke_bench_exploration_bad_resolution PROPERTIES WILL_FAIL TRUE)
-    set_tests_properties(smoke_bench_exploration smoke_bench_exploration_bad_option smoke_bench_exploration_help
+        smoke_bench_exploration_bad_resolution smoke_bench_exploration_bad_map
+        smoke_bench_exploration_ompl_log_is_a_file smoke_bench_exploration_bad_shard PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(smoke_bench_exploration smoke_bench_exploration_ompl_log smoke_bench_exploration_shards
+        smoke_bench_exploration_bad_shard smoke_bench_exploration_bad_map
+        smoke_bench_exploration_ompl_log_is_a_file smoke_bench_exploration_bad_option smoke_bench_exploration_help
         smoke_bench_exploration_bad_seeds smoke_bench_exploration_bad_resolution PROPERTIES
         LABELS benchmark-smoke TIMEOUT 300)
     add_test(NAME smoke_srm_ompl_benchmark COMMAND srm_ompl_benchmark --maps map1 --queries 1 --runs 1 --time 0.1

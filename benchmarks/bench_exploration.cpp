@@ -23,10 +23,13 @@
 // trajectory collided with the ground truth. Options: --help (CLI11).
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -35,13 +38,18 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include <ompl/util/Console.h>
 
 #include "srm/Exceptions.h"
 #include "srm/Image.h"
+#include "srm/detail/Format.h"
+#include "srm/evaluation/BenchmarkLog.h"
 #include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/ExplorationStart.h"
 #include "srm/evaluation/Exploration.h"
 #include "srm/evaluation/ReferenceTour.h"
 #include "srm/evaluation/World.h"
@@ -63,6 +71,10 @@ namespace
         double resolution{0.05};
         double timeLimit{3600.0};
         std::string csv;
+        std::string omplLog;
+        std::string shard;             // "I/N" as given
+        unsigned int shardIndex{0};    // I - 1
+        unsigned int shardCount{1};    // N
         bool tableI{false};
         bool quiet{false};
         bool strategiesGiven{false};
@@ -106,9 +118,12 @@ namespace
         app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // the last value counts
         app.footer("Exit status: 0; 2 for bad options; 1 for a failed run; 3 when an executed trajectory collided with "
                    "the ground truth.");
-        app.add_option("--maps", o.maps, "Embedded test maps")
+        app.add_option("--maps", o.maps,
+                       "Maps: embedded test maps (map1..map4), tilings of one (tiled:MAP:CxR) or map_server YAMLs")
             ->delimiter(',')
-            ->check(srm::benchmarks::embeddedMap)
+            ->check(CLI::Validator(
+                [](std::string &m) { return ev::isMapArgument(m) ? std::string() : "unknown map '" + m + "'"; },
+                "MAP"))
             ->capture_default_str();
         app.add_option("--seeds", o.seeds, "Runs per map and strategy (planner), seeds FIRST..FIRST+N-1")
             ->transform(srm::benchmarks::integerIn(1, 1000))
@@ -133,6 +148,15 @@ namespace
             ->transform(srm::benchmarks::finiteNumber(1.0, 1e6))
             ->capture_default_str();
         app.add_option("--csv", o.csv, "One row per run (FILE.partial as the runs finish, renamed to FILE at the end)")
+            ->check(srm::benchmarks::nonEmpty);
+        app.add_option("--ompl-log", o.omplLog,
+                       "Also write each map's runs as one experiment in OMPL's benchmark log format, DIR/MAP.log "
+                       "(ompl_benchmark_statistics, Planner Arena; scripts/ompl_benchmark_db.sh DIR OUT.db)")
+            ->check(srm::benchmarks::nonEmpty);
+        app.add_option("--shard", o.shard,
+                       "Run only shard I of N (1 <= I <= N): the runs k = I-1, I-1+N, ... of the map x seed x "
+                       "strategy (planner) grid in its fixed order; logs are named MAP.shardIofN.log "
+                       "(scripts/merge_benchmark_logs.py merges them)")
             ->check(srm::benchmarks::nonEmpty);
         app.add_flag("--quiet", o.quiet, "No line per run on stderr");
         try
@@ -174,6 +198,18 @@ namespace
                 return bad("--csv: folder '" + parent.string() + "' does not exist");
             if (std::filesystem::is_directory(p))
                 return bad("--csv: '" + o.csv + "' is a folder");
+        }
+        if (!o.omplLog.empty() && std::filesystem::exists(o.omplLog) && !std::filesystem::is_directory(o.omplLog))
+            return bad("--ompl-log: '" + o.omplLog + "' is not a folder");
+        if (!o.shard.empty())
+        {
+            unsigned int i = 0, n = 0;
+            char rest = 0;
+            if (std::sscanf(o.shard.c_str(), "%u/%u%c", &i, &n, &rest) != 2 || o.shard.find_first_of("+- ") != std::string::npos ||
+                n < 1 || n > 100000 || i < 1 || i > n)
+                return bad("--shard: expected I/N with 1 <= I <= N <= 100000, got '" + o.shard + "'");
+            o.shardIndex = i - 1;
+            o.shardCount = n;
         }
         return std::nullopt;
     }
@@ -245,6 +281,8 @@ namespace
         std::size_t collisions{0};
         std::vector<double> planningTimes;  // per decision [s]
         std::vector<double> detectionTimes; // per decision [s]
+        std::vector<ev::ExplorationSample> timeSeries;
+        std::map<std::string, std::string> parameters;  // the options, as an OMPL planner's common properties
         double ratio() const
         {
             return reference > 0.0 ? metrics.pathLength / reference : std::nan("");
@@ -283,17 +321,17 @@ namespace
     {
         std::string name;
         ev::World world;
+        srm::Pose2D start;
         double reference{std::nan("")};
         double reachableArea{std::nan("")};
     };
 
     MapWorld makeWorld(const std::string &name, double resolution)
     {
-        const ev::RenderedMap r = ev::renderEmbeddedMap(name, resolution);
-        MapWorld w{name, ev::World(r.map, r.labels, name, r.start), std::nan(""), std::nan("")};
-        ev::ExplorationOptions e;  // the robot and laser of every run
-        // The start exactly as the run resolves it (as `srm compare` does).
-        const srm::Pose2D start = w.world.start() ? *w.world.start() : ev::defaultStart(w.world, e.robot.radius);
+        ev::World world = ev::loadMapArgument(name, resolution);
+        const ev::ExplorationOptions e;  // the robot and laser of every run
+        const srm::Pose2D start = ev::explorationStart(world, e);  // where every run starts
+        MapWorld w{name, std::move(world), start, std::nan(""), std::nan("")};
         const ev::ReferenceTour reference = ev::computeReferenceTour(w.world, srm::Position(start.x, start.y),
                                                               ev::ReferenceTourOptions::fromLaser(e.laser, e.robot.radius));
         w.reference = reference.tourLength;
@@ -326,6 +364,8 @@ namespace
             r.planningTimes.push_back(d.planningTime);
             r.detectionTimes.push_back(d.detectionTime);
         }
+        r.timeSeries = result.timeSeries;
+        r.parameters = ev::explorationParameters(e, result.metrics);
         if (!o.quiet)
         {
             const auto &m = r.metrics;
@@ -562,6 +602,113 @@ namespace
             }
         }
     }
+    // ---- OMPL benchmark log ----------------------------------------------------------------------------------
+
+    std::string hostName()
+    {
+        char name[256] = {};
+        return gethostname(name, sizeof name - 1) == 0 && name[0] != '\0' ? std::string(name) : std::string("UNKNOWN");
+    }
+
+    /** "model name" of /proc/cpuinfo and the number of processors, as OMPL's Benchmark reports its machine. */
+    std::string cpuInfo()
+    {
+        std::ifstream in("/proc/cpuinfo");
+        std::string line, model;
+        unsigned int processors = 0;
+        while (std::getline(in, line))
+        {
+            if (line.rfind("processor", 0) == 0)
+                ++processors;
+            else if (model.empty() && line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos)
+                model = line.substr(line.find(':') + 2);
+        }
+        return (model.empty() ? std::string("unknown CPU") : model) + ", " + std::to_string(processors) +
+               " processors\n";
+    }
+
+    std::string isoTime(std::time_t t)
+    {
+        char buf[32];
+        std::tm tm{};
+        gmtime_r(&t, &tm);
+        std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+        return buf;
+    }
+
+    /** The map's name as a file name: letters, digits, '-', '_' and '.'; anything else becomes '_'. */
+    std::string fileStem(const std::string &map)
+    {
+        std::string stem = std::filesystem::path(map).filename().string();
+        if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, ".yaml") == 0)
+            stem.resize(stem.size() - 5);
+        for (char &c : stem)
+            if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+                c = '_';
+        return stem;
+    }
+
+    /** One map's runs as one experiment: its geometry, rooms and start as experiment properties, one planner per
+        strategy (per strategy and planner with --table-i) with the options as common properties. */
+    ev::BenchmarkLog benchmarkLog(const MapWorld &w, const std::vector<Run> &runs, const std::string &mode,
+                                  const Options &o, std::time_t started, double seconds)
+    {
+        ev::BenchmarkLog log;
+        log.name = fileStem(w.name) + "_exploration";
+        const auto &g = w.world.geometry();
+        std::size_t rooms = 0, connections = 0;
+        if (w.world.labels())
+            for (const auto &r : w.world.labels()->regions)
+                ++(r.type == srm::PlaceType::Room ? rooms : connections);
+        log.properties["map VARCHAR(128)"] = w.name;
+        log.properties["resolution REAL"] = srm::detail::formatNumber(g.resolution);
+        log.properties["width REAL"] = srm::detail::formatNumber(g.resolution * g.width);
+        log.properties["height REAL"] = srm::detail::formatNumber(g.resolution * g.height);
+        log.properties["reachable_area REAL"] = srm::detail::formatNumber(w.reachableArea);
+        log.properties["rooms INTEGER"] = std::to_string(rooms);
+        log.properties["connections INTEGER"] = std::to_string(connections);
+        log.properties["start_x REAL"] = srm::detail::formatNumber(w.start.x);
+        log.properties["start_y REAL"] = srm::detail::formatNumber(w.start.y);
+        log.properties["start_yaw REAL"] = srm::detail::formatNumber(w.start.yaw);
+        log.properties["reference_path_length REAL"] = srm::detail::formatNumber(w.reference);
+        log.host = hostName();
+        log.startTime = isoTime(started);
+        // What the runs are, not how this process was called: shards of one sweep write the same setup.
+        std::string what = o.tableI ? "planners" : "strategies";
+        for (std::size_t i = 0; i < (o.tableI ? o.planners : o.strategies).size(); ++i)
+            what += (i == 0 ? " " : ",") + (o.tableI ? o.planners : o.strategies)[i];
+        log.setup = "bench_exploration, mode " + mode + ", map " + w.name + ", seeds " + std::to_string(o.firstSeed) +
+                    ".." + std::to_string(o.firstSeed + o.seeds - 1) + ", " + what + ", resolution " +
+                    srm::detail::formatNumber(o.resolution) + " m, mission time limit " +
+                    srm::detail::formatNumber(o.timeLimit) + " s\n";
+        log.cpuInfo = cpuInfo();
+        log.seed = std::to_string(o.firstSeed);
+        log.timeLimit = o.timeLimit;
+        log.runCount = o.seeds;
+        log.totalDuration = seconds;
+        log.enums.emplace_back("stop_reason", ev::explorationStopReasons());
+        std::map<std::string, std::size_t> index;
+        for (const auto &r : runs)
+        {
+            if (r.map != w.name)
+                continue;
+            const std::string name = o.tableI ? r.strategy + "+" + r.planner : r.strategy;
+            auto it = index.find(name);
+            if (it == index.end())
+            {
+                it = index.emplace(name, log.planners.size()).first;
+                log.planners.emplace_back();
+                log.planners.back().name = name;
+                log.planners.back().common = r.parameters;
+                log.planners.back().progressProperties = ev::explorationProgressProperties();
+            }
+            auto &p = log.planners[it->second];
+            p.runs.push_back(ev::explorationRunProperties(r.metrics, r.collisions, r.reference));
+            p.progress.push_back(ev::explorationProgress(r.timeSeries));
+        }
+        return log;
+    }
+
 }  // namespace
 
 int main(int argc, char **argv)
@@ -579,8 +726,13 @@ int main(int argc, char **argv)
         std::vector<MapWorld> worlds;
         std::vector<Run> runs;
         const auto t0 = std::chrono::steady_clock::now();
+        if (!o.omplLog.empty())
+            std::filesystem::create_directories(o.omplLog);
+        std::size_t gridIndex = 0;  // position in the map x seed x configuration grid (--shard)
         for (const auto &name : o.maps)
         {
+            const std::time_t mapStarted = std::time(nullptr);
+            const auto mapT0 = std::chrono::steady_clock::now();
             worlds.push_back(makeWorld(name, o.resolution));
             const MapWorld &w = worlds.back();
             // One configuration: (strategy, planner, optimize); default mode: each strategy's own planner.
@@ -591,14 +743,29 @@ int main(int argc, char **argv)
             else
                 for (const auto &s : o.strategies)
                     configs.emplace_back(s, "", std::nullopt);
+            std::size_t mapRuns = 0;
             for (unsigned int k = 0; k < o.seeds; ++k)
                 for (const auto &[s, p, opt] : configs)
                 {
+                    if (gridIndex++ % o.shardCount != o.shardIndex)
+                        continue;  // another shard's run
+                    ++mapRuns;
                     runs.push_back(runOne(w, s, p, opt, o.firstSeed + k, o));
                     csv += csvRow(mode, o.resolution, runs.back());
                     if (!partial.empty())
                         srm::writeFileAtomically(partial, csv);
                 }
+            if (!o.omplLog.empty() && mapRuns > 0)
+            {
+                const double seconds =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - mapT0).count();
+                const std::string shard = o.shard.empty() ? std::string()
+                                                          : ".shard" + std::to_string(o.shardIndex + 1) + "of" +
+                                                                std::to_string(o.shardCount);
+                const std::string path =
+                    (std::filesystem::path(o.omplLog) / (fileStem(w.name) + shard + ".log")).string();
+                ev::writeBenchmarkLog(path, benchmarkLog(w, runs, mode, o, mapStarted, seconds));
+            }
         }
         if (!o.csv.empty())
             std::filesystem::rename(partial, o.csv);

@@ -76,23 +76,10 @@ namespace
         std::string dump;
     };
 
-    /** A map argument: an embedded map, a tiling "tiled:<map>:<C>x<R>" (TiledMaps.h) or a map_server YAML. */
-    bool isMapArgument(const std::string &m)
-    {
-        return ev::isEmbeddedMap(m) || ev::isTiledMapName(m) ||
-               (m.size() > 5 && m.compare(m.size() - 5, 5, ".yaml") == 0);
-    }
-
-    /** The world of a map argument. */
+    /** The world of a map argument (ev::loadMapArgument()). */
     ev::World loadWorld(const std::string &m)
     {
-        if (ev::isEmbeddedMap(m) || ev::isTiledMapName(m))
-        {
-            const auto rendered = ev::isEmbeddedMap(m) ? ev::renderEmbeddedMap(m, resolution)
-                                                       : ev::renderTiledMap(m, resolution);
-            return ev::World(rendered.map, rendered.labels, m, rendered.start);
-        }
-        return ev::World::load(m);
+        return ev::loadMapArgument(m, resolution);
     }
 
     /** The tour of \a world from its start (a YAML map without one: ev::defaultStart()). */
@@ -291,7 +278,7 @@ int main(int argc, char **argv)
     CLI::App app{"Frontier detection along the scripted tours: SRM with / without pruning vs WFD and naive"};
     app.add_option("--maps", opt.maps, "Embedded maps")
         ->delimiter(',')
-        ->check(CLI::Validator([](std::string &m) { return isMapArgument(m) ? std::string() : "unknown map '" + m + "'"; },
+        ->check(CLI::Validator([](std::string &m) { return ev::isMapArgument(m) ? std::string() : "unknown map '" + m + "'"; },
                                "MAP"))
         ->capture_default_str();
     app.add_option("--detectors", opt.detectors, "Detectors to run (srm, srm-notified, srm-never, srm-unpruned, wfd, naive)")

@@ -28,6 +28,7 @@ add_library(srm_evaluation
     PathFollower.cpp
     Exploration.cpp
     ExplorationWriters.cpp
+    BenchmarkLog.cpp
     ExplorationRender.cpp
     ScriptedTour.cpp
     Snapshot.cpp

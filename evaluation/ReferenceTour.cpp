@@ -129,6 +129,38 @@ namespace srm::evaluation
 
     namespace
     {
+        /** The cells of \a passable (non-zero) reached from \a source by 8-neighbour steps; with \a cornerRule a
+            diagonal step only when both cells beside it are passable too (GridSearch's moves). */
+        std::vector<std::uint8_t> floodFill(const GridGeometry &g, const std::vector<std::uint8_t> &passable,
+                                            std::size_t source, bool cornerRule)
+        {
+            std::vector<std::uint8_t> result(passable.size(), 0);
+            const auto ok = [&](int x, int y)
+            { return g.contains(Index(x, y)) && passable[g.linear(Index(x, y))] != 0; };
+            std::vector<std::size_t> stack{source};
+            result[source] = 1;
+            while (!stack.empty())
+            {
+                const Index c = g.fromLinear(stack.back());
+                stack.pop_back();
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx)
+                    {
+                        const int x = c.x() + dx, y = c.y() + dy;
+                        if ((dx == 0 && dy == 0) || !ok(x, y) ||
+                            (cornerRule && dx != 0 && dy != 0 && (!ok(x, c.y()) || !ok(c.x(), y))))
+                            continue;
+                        const std::size_t j = g.linear(Index(x, y));
+                        if (result[j] == 0)
+                        {
+                            result[j] = 1;
+                            stack.push_back(j);
+                        }
+                    }
+            }
+            return result;
+        }
+
         std::vector<std::uint8_t> placementsFrom(const World &world, const Index &startCell, double robotRadius)
         {
             const GridGeometry &g = world.geometry();
@@ -143,28 +175,7 @@ namespace srm::evaluation
             const std::size_t s = g.linear(startCell);
             fits[s] = 1;  // the robot stands there (it fits at the start itself)
 
-            std::vector<std::uint8_t> result(n, 0);
-            std::vector<std::size_t> stack{s};
-            result[s] = 1;
-            while (!stack.empty())
-            {
-                const Index c = g.fromLinear(stack.back());
-                stack.pop_back();
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx)
-                    {
-                        const Index nb(c.x() + dx, c.y() + dy);
-                        if ((dx == 0 && dy == 0) || !g.contains(nb))
-                            continue;
-                        const std::size_t j = g.linear(nb);
-                        if (fits[j] != 0 && result[j] == 0)
-                        {
-                            result[j] = 1;
-                            stack.push_back(j);
-                        }
-                    }
-            }
-            return result;
+            return floodFill(g, fits, s, false);
         }
 
         std::vector<std::uint8_t> freeFrom(const World &world, std::vector<std::uint8_t> result)
@@ -807,31 +818,7 @@ namespace srm::evaluation
         std::vector<std::uint8_t> drivableFrom(const GridGeometry &g, const std::vector<std::uint8_t> &placements,
                                                std::size_t source)
         {
-            std::vector<std::uint8_t> result(placements.size(), 0);
-            const auto ok = [&](int x, int y)
-            { return g.contains(Index(x, y)) && placements[g.linear(Index(x, y))] != 0; };
-            std::vector<std::size_t> stack{source};
-            result[source] = 1;
-            while (!stack.empty())
-            {
-                const Index c = g.fromLinear(stack.back());
-                stack.pop_back();
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx)
-                    {
-                        const int x = c.x() + dx, y = c.y() + dy;
-                        if ((dx == 0 && dy == 0) || !ok(x, y) ||
-                            (dx != 0 && dy != 0 && (!ok(x, c.y()) || !ok(c.x(), y))))
-                            continue;
-                        const std::size_t j = g.linear(Index(x, y));
-                        if (result[j] == 0)
-                        {
-                            result[j] = 1;
-                            stack.push_back(j);
-                        }
-                    }
-            }
-            return result;
+            return floodFill(g, placements, source, true);
         }
 
         /** Grid distance from every drivable cell to the nearest cell of a path [m] (GridSearch's moves), kept up to

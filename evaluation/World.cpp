@@ -11,6 +11,9 @@
 #include <utility>
 
 #include "srm/Exceptions.h"
+#include "srm/detail/Format.h"
+#include "srm/evaluation/EmbeddedMaps.h"
+#include "srm/evaluation/TiledMaps.h"
 
 namespace srm::evaluation
 {
@@ -163,5 +166,36 @@ namespace srm::evaluation
                     return false;
             }
         return true;
+    }
+
+    namespace
+    {
+        bool endsWith(const std::string &s, const std::string &suffix)
+        {
+            return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+        }
+    }  // namespace
+
+    bool isMapArgument(const std::string &map)
+    {
+        return isEmbeddedMap(map) || isTiledMapName(map) || endsWith(map, ".yaml") || endsWith(map, ".yml");
+    }
+
+    World loadMapArgument(const std::string &map, double resolution, const std::string &labelsYaml)
+    {
+        if (isEmbeddedMap(map) || isTiledMapName(map))
+        {
+            if (!labelsYaml.empty())
+                throw InvalidArgument("labels '" + labelsYaml + "': the " +
+                                      (isEmbeddedMap(map) ? "embedded" : "tiled") + " map '" + map +
+                                      "' has its own label layer");
+            const RenderedMap r = isEmbeddedMap(map) ? renderEmbeddedMap(map, resolution) : renderTiledMap(map, resolution);
+            return World(r.map, r.labels, map, r.start);
+        }
+        if (!isMapArgument(map))
+            throw InvalidArgument("map '" + map + "' is neither an embedded map (" +
+                                  detail::joinNames(embeddedMapNames()) +
+                                  "), a tiling of one (tiled:MAP:CxR) nor a map_server .yaml file");
+        return World::load(map, labelsYaml);
     }
 }  // namespace srm::evaluation

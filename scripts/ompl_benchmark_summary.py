@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Summary of an OMPL benchmark database written by scripts/ompl_benchmark_db.sh from srm_ompl_benchmark's logs.
+"""Summary of an OMPL benchmark database written by scripts/ompl_benchmark_db.sh from srm_ompl_benchmark's logs
+(planner runs) and bench_exploration's --ompl-log logs (explorations).
 
     /usr/bin/python3 scripts/ompl_benchmark_summary.py OUT.db
 
@@ -8,7 +9,9 @@ One table per objective mode (experiments named MAP_qN_MODE; "first": every plan
 runs, solved fraction, median Benchmark time, median planner time (inside solve()), median first-solution time,
 median raw and simplified solution length of the solved runs, their median ratio to the query's grid reference
 length, the fraction of runs that reached the cost threshold (anytime) and the fraction of solved runs whose raw path
-has samples in collision with the ground-truth map. Times in milliseconds, lengths in metres. Standard library only.
+has samples in collision with the ground-truth map. Times in milliseconds, lengths in metres.
+Explorations (runs with a coverage) get their own table, one row per map and strategy: runs, the fraction that ended
+"explored", median path length [m], mission time [s], coverage and path / reference tour. Standard library only.
 """
 
 import re
@@ -24,6 +27,27 @@ def median(values):
 
 def fmt(v, spec):
     return ("{:" + spec + "}").format(v) if v is not None else "-"
+
+
+def print_explorations(rows):
+    """One row per (map, strategy): runs, explored fraction, medians of path, mission time, coverage, path/ref."""
+    groups, order = {}, []
+    for map_name, strategy, path, mission, coverage, ratio, stop in rows:
+        key = (map_name, strategy)
+        if key not in groups:
+            groups[key] = []
+            order.append(key)
+        groups[key].append((path, mission, coverage, ratio, stop))
+    print("\nexplorations (median over the runs)")
+    print("%-24s %-18s %5s %8s %9s %10s %9s %9s" % ("map", "strategy", "runs", "explored", "path[m]", "mission[s]",
+                                                  "coverage", "path/ref"))
+    for key in order:
+        runs = groups[key]
+        explored = sum(1 for r in runs if r[4] == 0) / len(runs)  # stop_reason 0 = explored
+        print("%-24s %-18s %5d %8.2f %9s %10s %9s %9s" % (
+            key[0], key[1], len(runs), explored, fmt(median([r[0] for r in runs]), ".1f"),
+            fmt(median([r[1] for r in runs]), ".1f"), fmt(median([r[2] for r in runs]), ".4f"),
+            fmt(median([r[3] for r in runs]), ".2f")))
 
 
 def main(argv):
@@ -53,7 +77,20 @@ def main(argv):
                col(exp_cols, "map", "e"), col(exp_cols, "reference_length", "e"),
                ", ".join(col(run_cols, n, a) for n, a in wanted)))
     rows = con.execute(sql).fetchall()
+    explorations = []
+    if "coverage" in run_cols:
+        explorations = con.execute(
+            "SELECT %s, p.name, r.path_length, r.mission_time, r.coverage, %s, r.stop_reason FROM runs r "
+            "JOIN experiments e ON r.experimentid = e.id JOIN plannerConfigs p ON r.plannerid = p.id "
+            "WHERE r.coverage IS NOT NULL ORDER BY e.id, p.id" % (
+                col(exp_cols, "map", "e") if "map" in exp_cols else "e.name",
+                col(run_cols, "path_over_reference", "r"))).fetchall()
+        rows = con.execute(sql + " WHERE r.coverage IS NULL").fetchall()
     con.close()
+    if explorations:
+        print_explorations(explorations)
+        if not rows:
+            return 0
     if not rows:
         sys.stderr.write("%s: no runs in %s\n" % (argv[0], argv[1]))
         return 1

@@ -121,25 +121,14 @@ namespace
         a map_server YAML (with --labels, its label layer). */
     ev::World loadWorld(const ExploreOptions &o)
     {
-        if (ev::isEmbeddedMap(o.map))
+        try
         {
-            if (!o.labels.empty())
-                throw srm::InvalidArgument("--labels: the embedded map '" + o.map + "' has its own label layer");
-            const ev::RenderedMap r = ev::renderEmbeddedMap(o.map, o.resolution);
-            return ev::World(r.map, r.labels, o.map, r.start);
+            return ev::loadMapArgument(o.map, o.resolution, o.labels);
         }
-        if (ev::isTiledMapName(o.map))
+        catch (const srm::InvalidArgument &e)
         {
-            if (!o.labels.empty())
-                throw srm::InvalidArgument("--labels: the tiled map '" + o.map + "' has its own label layer");
-            const ev::RenderedMap r = ev::renderTiledMap(o.map, o.resolution);
-            return ev::World(r.map, r.labels, o.map, r.start);
+            throw srm::InvalidArgument(std::string("--map: ") + e.what());
         }
-        if (o.map.size() < 5 || (o.map.substr(o.map.size() - 5) != ".yaml" && o.map.substr(o.map.size() - 4) != ".yml"))
-            throw srm::InvalidArgument("--map: '" + o.map + "' is neither an embedded map (" +
-                                       srm::detail::joinNames(ev::embeddedMapNames()) +
-                                       "), a tiling of one (tiled:MAP:CxR) nor a map_server .yaml file");
-        return ev::World::load(o.map, o.labels);
     }
 
     std::optional<srm::Pose2D> parseStart(const std::string &text)

@@ -163,6 +163,18 @@ namespace srm::evaluation
         std::optional<Pose2D> start_;
         DistanceField distanceField_;
     };
+
+    /** \brief Whether \a map names a world loadMapArgument() can load: an embedded test map (map1..map4), a tiling
+        "tiled:MAP:CxR" or a file name ending in .yaml / .yml (the file itself is read only by loadMapArgument()). */
+    bool isMapArgument(const std::string &map);
+
+    /** \brief The world a map argument names, as `srm explore`, bench_exploration and bench_frontiers take it: an
+        embedded test map (renderEmbeddedMap() at \a resolution, with its label layer and start), a tiling
+        (renderTiledMap()), or a ROS map_server YAML (World::load(), with \a labelsYaml as its label layer; the
+        resolution is the file's). The world's name is \a map for the embedded and tiled maps.
+        @throw InvalidArgument for a name that is none of these, or \a labelsYaml given with an embedded or tiled
+        map (they have their own label layer); FileError as World::load(). */
+    World loadMapArgument(const std::string &map, double resolution = 0.05, const std::string &labelsYaml = "");
 }  // namespace srm::evaluation
 
 #endif

@@ -17,6 +17,8 @@
 #include "srm/evaluation/World.h"
 
 using srm::CellState;
+using srm::evaluation::isMapArgument;
+using srm::evaluation::loadMapArgument;
 using srm::GridGeometry;
 using srm::Index;
 using srm::LabelMap;
@@ -307,4 +309,49 @@ TEST(World, LoadFromFiles)
 
     EXPECT_THROW(World::load((dir / "missing.yaml").string()), srm::FileError);
     std::filesystem::remove_all(dir);
+}
+
+TEST(World, LoadMapArgumentTakesEmbeddedTiledAndYamlMaps)
+{
+    EXPECT_TRUE(isMapArgument("map1"));
+    EXPECT_TRUE(isMapArgument("tiled:map3:2x1"));
+    EXPECT_TRUE(isMapArgument("some/where.yaml"));
+    EXPECT_TRUE(isMapArgument("w.yml"));
+    EXPECT_FALSE(isMapArgument("map9"));
+    EXPECT_FALSE(isMapArgument("map1.png"));
+    EXPECT_FALSE(isMapArgument(".yaml"));
+
+    const World embedded = loadMapArgument("map1", 0.1);
+    EXPECT_EQ(embedded.name(), "map1");
+    EXPECT_DOUBLE_EQ(embedded.geometry().resolution, 0.1);
+    EXPECT_TRUE(embedded.labels().has_value());
+    EXPECT_TRUE(embedded.start().has_value());
+    const World tiled = loadMapArgument("tiled:map1:2x1", 0.1);
+    EXPECT_EQ(tiled.name(), "tiled:map1:2x1");
+    EXPECT_GT(tiled.geometry().width, embedded.geometry().width);
+
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("srm_test_map_argument_" + std::to_string(std::random_device{}()));
+    std::filesystem::create_directories(dir);
+    const std::string yaml = (dir / "tiny_world.yaml").string();
+    srm::saveMap(yaml, smallMap());
+    EXPECT_EQ(loadMapArgument(yaml).name(), "tiny_world");
+    EXPECT_THROW(loadMapArgument((dir / "missing.yaml").string()), srm::FileError);
+    std::filesystem::remove_all(dir);
+
+    auto message = [](const std::string &map, const std::string &labels)
+    {
+        try
+        {
+            loadMapArgument(map, 0.05, labels);
+        }
+        catch (const srm::InvalidArgument &e)
+        {
+            return std::string(e.what());
+        }
+        return std::string("no exception");
+    };
+    EXPECT_NE(message("map9", "").find("'map9'"), std::string::npos);
+    EXPECT_NE(message("map1", "l.yaml").find("own label layer"), std::string::npos);
+    EXPECT_NE(message("tiled:map1:2x1", "l.yaml").find("own label layer"), std::string::npos);
 }

@@ -1,8 +1,15 @@
-"""scripts/merge_benchmark_logs.py on hand-written OMPL benchmark logs (the format of BenchmarkLog.h)."""
+"""scripts/merge_benchmark_logs.py on hand-written OMPL benchmark logs (the format of BenchmarkLog.h), and srm.bench on
+the database of a tiny bench_exploration sweep."""
 
+import csv
+import os
 import pathlib
+import sqlite3
 import subprocess
 import sys
+
+import numpy as np
+import pytest
 
 SCRIPT = pathlib.Path(__file__).resolve().parents[2] / "scripts" / "merge_benchmark_logs.py"
 
@@ -82,3 +89,83 @@ def test_bad_arguments_exit_2(tmp_path):
     log = tmp_path / "a.log"
     log.write_text(shard_log([(1, "10")]))
     assert run(f, log).returncode == 2
+
+
+@pytest.fixture(scope="module")
+def exploration_db(tmp_path_factory):
+    """A database of a tiny sweep (map4, nearest and maxent, seed 1) through bench_exploration --ompl-log and
+    scripts/ompl_benchmark_db.sh, with the sweep's CSV."""
+    build = os.environ.get("SRM_BUILD_DIR")
+    bench = pathlib.Path(build or "build") / "bin" / "bench_exploration"
+    if not bench.exists():
+        pytest.skip(f"{bench} not built (set SRM_BUILD_DIR)")
+    work = tmp_path_factory.mktemp("exploration_db")
+    logs, csv_path, db = work / "logs", work / "runs.csv", work / "out.db"
+    subprocess.run([str(bench), "--maps", "map4", "--seeds", "1", "--strategies", "nearest,maxent", "--quiet",
+                    "--ompl-log", str(logs), "--csv", str(csv_path)], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(["bash", str(SCRIPT.parent / "ompl_benchmark_db.sh"), str(logs), str(db), "--no-plots"],
+                   check=True, stdout=subprocess.DEVNULL)
+    with open(csv_path) as f:
+        rows = list(csv.DictReader(f))
+    return db, rows
+
+
+def test_bench_reads_the_runs_of_the_sweep(exploration_db):
+    from srm import bench
+
+    path, expected = exploration_db
+    with bench.read_database(path) as db:
+        exps = db.experiments()
+        assert list(exps["name"]) == ["map4_exploration"] and exps["map"][0] == "map4" and exps["rooms"][0] >= 1
+        runs = db.runs()
+        assert sorted(runs["planner"]) == ["maxent", "nearest"]
+        for want in expected:
+            got = runs[runs["planner"] == want["strategy"]]
+            assert len(got) == 1
+            assert got["path_length"][0] == pytest.approx(float(want["path_length_m"]), rel=1e-9)
+            assert got["coverage"][0] == pytest.approx(float(want["coverage"]), rel=1e-9)
+            assert db.enum("stop_reason")[int(got["stop_reason"][0])] == want["stop_reason"]
+            settings = db.settings(got["plannerid"][0])
+            assert settings["strategy"] == want["strategy"] and settings["planner"] == want["planner"]
+            progress = db.progress(got["id"][0])
+            assert len(progress) > 10 and np.all(np.diff(progress["time"]) > 0)
+            assert progress["coverage"][-1] == pytest.approx(got["coverage"][0])
+        assert len(db.runs(experiment="map4_exploration", planner="nearest")) == 1
+        assert len(db.runs(planner="nobody")) == 0
+        summary = bench.exploration_summary(db)
+        assert [s["strategy"] for s in summary] == ["nearest", "maxent"]
+        assert all(s["runs"] == 1 and s["explored"] == 1.0 for s in summary)
+        with pytest.raises(KeyError):
+            db.enum("no_such_enum")
+
+
+def test_bench_progress_band_and_plot(exploration_db, tmp_path):
+    from srm import bench
+
+    path, _ = exploration_db
+    with bench.read_database(path) as db:
+        t, mean, low, high = bench.progress_band(db, "coverage", planner="nearest", samples=50)
+        assert len(t) == 50 and t[0] == 0.0
+        assert np.all(low <= mean + 1e-12) and np.all(mean <= high + 1e-12)
+        assert mean[-1] > 0.99 and np.all(np.diff(mean) >= -1e-3)  # coverage grows (a cell may fall back to Unknown)
+        with pytest.raises(ValueError, match="quantity"):
+            bench.progress_band(db, "speed", planner="nearest")
+        with pytest.raises(ValueError, match="no runs"):
+            bench.progress_band(db, "coverage", planner="nobody")
+        ax = bench.plot_progress(db, "entropy", experiment="map4_exploration")
+        png = tmp_path / "fig8.png"
+        ax.figure.savefig(png)
+        assert png.stat().st_size > 1000
+
+
+def test_bench_refuses_what_is_no_benchmark_database(tmp_path):
+    from srm import bench
+
+    text = tmp_path / "not.db"
+    text.write_text("hello")
+    with pytest.raises(OSError, match="not.db"):
+        bench.read_database(text)
+    empty = tmp_path / "empty.db"
+    sqlite3.connect(empty).execute("CREATE TABLE x (a)").connection.close()
+    with pytest.raises(OSError, match="no table"):
+        bench.read_database(empty)

@@ -29,6 +29,7 @@ add_library(srm_evaluation
     Exploration.cpp
     ExplorationWriters.cpp
     BenchmarkLog.cpp
+    PathQuery.cpp
     ExplorationRender.cpp
     ScriptedTour.cpp
     Snapshot.cpp

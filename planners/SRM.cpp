@@ -86,6 +86,11 @@ namespace
     }
 }  // namespace
 
+void srm::planners::SRM::setLocalSeed(std::uint_fast32_t seed)
+{
+    impl_->rng.setLocalSeed(seed);
+}
+
 void srm::planners::SRM::setRange(double range)
 {
     impl_->range = nonNegative(getName(), "range", range);

@@ -11,6 +11,7 @@ pybind11_add_module(_srm
     src/exploration.cpp
     src/strategies.cpp
     src/reference_tour.cpp
+    src/planning.cpp
 )
 target_link_libraries(_srm PRIVATE srm_evaluation srm_planners)
 # pybind11's and Python's include directories come from imported targets, hence SYSTEM: our warnings apply to our

@@ -84,6 +84,7 @@ srm_add_test(test_ExplorationMaps unit/evaluation/test_ExplorationMaps.cpp srm_e
 srm_add_test(test_PathFollower unit/evaluation/test_PathFollower.cpp srm_evaluation)
 srm_add_test(test_ExplorationWriters unit/evaluation/test_ExplorationWriters.cpp srm_evaluation)
 srm_add_test(test_BenchmarkLog unit/evaluation/test_BenchmarkLog.cpp srm_evaluation)
+srm_add_test(test_PathQuery unit/evaluation/test_PathQuery.cpp srm_evaluation)
 target_link_libraries(test_ExplorationWriters PRIVATE nlohmann_json::nlohmann_json)
 srm_add_integration_test(test_RoadMapOnTour integration/test_RoadMapOnTour.cpp srm_evaluation srm_planners)
 srm_add_integration_test(test_FrontierOnTour integration/test_FrontierOnTour.cpp srm_evaluation)

@@ -28,6 +28,7 @@ namespace srm::python
     void initExplorationModule(py::module_ &m);
     void initStrategies(py::module_ &m);
     void initReferenceTour(py::module_ &m);
+    void initPlanning(py::module_ &m);
 
     /** \brief A segment checker made in C++ (makeGridSegmentChecker() or a recorder's), handed around in Python.
         Whoever creates one keeps what it refers to alive (py::keep_alive). */

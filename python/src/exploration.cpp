@@ -65,7 +65,7 @@ namespace srm::python
         static const Prefix prefixes[] = {{"ExplorationOptions.", ""},   {"RobotModel.", "robot."},
                                           {"RoadMapParams.", "road_map."}, {"FrontierOptions: ", "frontier."},
                                           {"LaserConfig: ", "laser."},     {"ReferenceTourOptions: ", ""},
-                                          {"GeometricLabellerOptions: ", ""}};
+                                          {"GeometricLabellerOptions: ", ""}, {"PathQueryOptions.", ""}};
         for (const Prefix &p : prefixes)
         {
             const std::string prefix = p.cpp;

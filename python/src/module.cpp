@@ -13,4 +13,5 @@ PYBIND11_MODULE(_srm, m)
     srm::python::initExplorationModule(m);
     srm::python::initStrategies(m);
     srm::python::initReferenceTour(m);
+    srm::python::initPlanning(m);
 }

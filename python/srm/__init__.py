@@ -46,6 +46,8 @@ from _srm import (  # noqa: F401  (re-exported value types and functions)
     MapMode,
     ReferenceTourOptions,
     ReferenceTour,
+    PathQueryOptions,
+    PathQueryResult,
     PlaceLabel,
     PlaceType,
     Pose2D,
@@ -89,6 +91,8 @@ __all__ = [
     "FrontierCluster", "FrontierMethod", "FrontierOptions", "FrontierResult", "FrontierStats", "ReopenPolicy",
     "FrontierDetector", "frontier_method_name", "GeometricLabellerOptions", "PlaceLabel", "GeometricLabeller",
     "GroundTruthLabeller", "geometric_labels", "classify_regions",
+    # one path query
+    "PathQueryOptions", "PathQueryResult", "plan_path",
 ]
 
 
@@ -602,3 +606,25 @@ def classify_regions(grid, regions, options=None):
     """Room or connection for each region of the segmentation ``regions`` (a :class:`LabelMap`), by the
     geometric labeller's shape rule on ``grid``; returns a list of :class:`RegionInfo`."""
     return _srm.classify_regions(_unwrap(_grid(grid)), regions, options or GeometricLabellerOptions())
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# One path query
+
+
+def plan_path(grid, start, goal, options=None, resolution=0.05, **fields):
+    """Plan one path with the SRM planner (standalone, growing its own road map) or an OMPL planner, in the
+    exploration loop's planning setup, and optionally refine it with CEM.
+
+    ``grid``: an :class:`OccupancyGrid` (a partial map: Occupied cells are obstacles, Unknown is free), a
+    :class:`MapFile` or :class:`RenderedMap` (a known map), or an embedded map's name (rendered at ``resolution``).
+    ``start``, ``goal``: positions [m] (or poses). ``options`` a :class:`PathQueryOptions`, or its fields by name:
+    ``planner`` ('srm', 'rrtstar', 'rrtconnect', 'rrt', 'prmstar'), ``robot_radius``, ``margin``,
+    ``planning_time``, ``iterations``, ``seed``, ``optimize`` (CEM), ``lambda_``, ``cem_iterations``,
+    ``cem_samples``, ``optimization_time``. Returns a :class:`PathQueryResult`: ``solved``, ``path`` (N, 2),
+    ``length``, ``information_before`` / ``information_after`` (with ``optimize``), the times. Raises
+    InvalidArgument for bad options or a start / goal outside the grid or where the robot does not fit."""
+    options = _settings(PathQueryOptions, options, fields)
+    if isinstance(grid, str):
+        grid = render_map(grid, resolution)
+    return _srm.plan_path(_unwrap(_grid(grid)), _position(start), _position(goal), options)

@@ -340,3 +340,39 @@ def test_reference_tour_starts_where_the_exploration_starts(tmp_path):
     tour = srm.reference_tour(world)
     assert np.hypot(tour.viewpoints[0][0] - start.x, tour.viewpoints[0][1] - start.y) < 1e-9
     assert srm.exploration_start(world, start=(1.0, 1.0)).x == 1.0
+
+
+def test_plan_path_on_a_known_and_a_partial_map():
+    """srm.plan_path(): SRM and an OMPL planner on map1, CEM on a partial map, bad queries refused by name."""
+    rendered = srm.render_map("map1", 0.1)
+    world = srm.World.from_rendered(rendered)
+    start = (rendered.start.x, rendered.start.y)
+    goal = (14.0, 7.0)
+    assert world.disc_fits(goal, 0.45)
+    for planner in ("srm", "rrtconnect"):
+        r = srm.plan_path(rendered, start, goal, planner=planner, planning_time=10.0, seed=3)
+        assert r.solved, planner
+        assert r.path.shape[1] == 2 and len(r.path) >= 2
+        assert np.allclose(r.path[0], start) and np.allclose(r.path[-1], goal)
+        seg = np.linalg.norm(np.diff(r.path, axis=0), axis=1)
+        assert r.length == pytest.approx(seg.sum())
+        for a, b in zip(r.path[:-1], r.path[1:]):  # the disc fits the ground truth every 2 cm
+            for t in np.linspace(0.0, 1.0, max(2, int(np.linalg.norm(b - a) / 0.02) + 1)):
+                assert world.disc_fits(tuple(a + t * (b - a)), 0.2), planner
+        again = srm.plan_path(rendered, start, goal, planner=planner, planning_time=10.0, seed=3)
+        assert np.array_equal(again.path, r.path), planner
+    # By name, and on a partial map with CEM.
+    assert srm.plan_path("map1", start, goal, resolution=0.1, planning_time=10.0).solved
+    partial = srm.MapFile()
+    partial.geometry, partial.meta = rendered.map.geometry, rendered.map.meta
+    data = rendered.map.data.copy()
+    data[:, data.shape[1] // 2:] = -1  # the east half not known yet
+    partial.data = data
+    r = srm.plan_path(partial, start, goal, planning_time=10.0, optimize=True, lambda_=0.05)
+    assert r.solved and r.information_before > 0.0 and r.information_after >= r.information_before - 1e-9
+    with pytest.raises(srm.InvalidArgument, match="unknown planner 'dijkstra'"):
+        srm.plan_path(rendered, start, goal, planner="dijkstra")
+    with pytest.raises(srm.InvalidArgument, match="does not fit at the goal"):
+        srm.plan_path(rendered, start, (0.05, 0.05))
+    with pytest.raises(srm.InvalidArgument, match="robot_radius"):
+        srm.plan_path(rendered, start, goal, robot_radius=-1.0)

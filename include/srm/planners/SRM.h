@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 
 #include <ompl/base/Planner.h>
@@ -135,6 +136,10 @@ namespace srm
                 valid) unless they were committed. Edge costs are lengths (or the given road map's edge cost
                 function). Built on each call, O(|V| + |E|). */
             RoadMap getRoadMap() const;
+
+            /** \brief Seed the planner's own generator (sampling of the growth), for runs that repeat exactly; by
+                default it takes a seed from OMPL's process-wide sequence (ompl::RNG). */
+            void setLocalSeed(std::uint_fast32_t seed);
 
             /** \brief Length of the rays of a virtual scan [m]; 0 (default) means a fifth of the space's maximum
                 extent (RRTConnect's default range). */

@@ -11,7 +11,7 @@ PACKAGES=(
     libboost-program-options-dev
     libyaml-cpp-dev libpng-dev libcli11-dev nlohmann-json3-dev
     libgtest-dev libgmock-dev libbenchmark-dev
-    pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-yaml
+    pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-yaml python3-distributed
 )
 
 missing=()

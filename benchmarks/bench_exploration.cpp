@@ -29,7 +29,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -38,10 +37,9 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 
+#include <ompl/tools/benchmark/MachineSpecs.h>
 #include <ompl/util/Console.h>
 
 #include "srm/Exceptions.h"
@@ -604,29 +602,6 @@ namespace
     }
     // ---- OMPL benchmark log ----------------------------------------------------------------------------------
 
-    std::string hostName()
-    {
-        char name[256] = {};
-        return gethostname(name, sizeof name - 1) == 0 && name[0] != '\0' ? std::string(name) : std::string("UNKNOWN");
-    }
-
-    /** "model name" of /proc/cpuinfo and the number of processors, as OMPL's Benchmark reports its machine. */
-    std::string cpuInfo()
-    {
-        std::ifstream in("/proc/cpuinfo");
-        std::string line, model;
-        unsigned int processors = 0;
-        while (std::getline(in, line))
-        {
-            if (line.rfind("processor", 0) == 0)
-                ++processors;
-            else if (model.empty() && line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos)
-                model = line.substr(line.find(':') + 2);
-        }
-        return (model.empty() ? std::string("unknown CPU") : model) + ", " + std::to_string(processors) +
-               " processors\n";
-    }
-
     std::string isoTime(std::time_t t)
     {
         char buf[32];
@@ -671,7 +646,7 @@ namespace
         log.properties["start_y REAL"] = srm::detail::formatNumber(w.start.y);
         log.properties["start_yaw REAL"] = srm::detail::formatNumber(w.start.yaw);
         log.properties["reference_path_length REAL"] = srm::detail::formatNumber(w.reference);
-        log.host = hostName();
+        log.host = ompl::machine::getHostname();  // as ompl::tools::Benchmark records its machine
         log.startTime = isoTime(started);
         // What the runs are, not how this process was called: shards of one sweep write the same setup.
         std::string what = o.tableI ? "planners" : "strategies";
@@ -681,7 +656,7 @@ namespace
                     ".." + std::to_string(o.firstSeed + o.seeds - 1) + ", " + what + ", resolution " +
                     srm::detail::formatNumber(o.resolution) + " m, mission time limit " +
                     srm::detail::formatNumber(o.timeLimit) + " s\n";
-        log.cpuInfo = cpuInfo();
+        log.cpuInfo = ompl::machine::getCPUInfo();
         log.seed = std::to_string(o.firstSeed);
         log.timeLimit = o.timeLimit;
         log.runCount = o.seeds;

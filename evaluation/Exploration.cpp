@@ -104,12 +104,6 @@ namespace srm
                 return start;
             }
 
-            /** Clearance of executed motions [m]: the grid checkers measure between cell centres; half a cell
-                diagonal more keeps the disc clear of the obstacle cells' squares (what World::discFits() checks). */
-            double executionRadius(const World &w, const ExplorationOptions &o)
-            {
-                return o.robot.radius + 0.5 * std::sqrt(2.0) * w.geometry().resolution;
-            }
         }  // namespace
 
         struct Exploration::Impl
@@ -155,7 +149,7 @@ namespace srm
               , strategy(makeStrategy(o))
               , plannerName(options.planner.empty() ? strategy->defaultPlanner() : options.planner)
               , optimize(options.optimize.value_or(strategy->defaultOptimize()))
-              , execRadius(executionRadius(w, options))
+              , execRadius(executionClearance(options.robot.radius, w.geometry().resolution))
               , planRadius(execRadius + options.planningMargin)
               , start(checkedStart(w, options))
               , laser(o.laser, o.seed)

@@ -37,13 +37,6 @@ namespace srm
                 return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
             }
 
-            double length(const std::vector<Position> &p)
-            {
-                double l = 0.0;
-                for (std::size_t i = 1; i < p.size(); ++i)
-                    l += (p[i] - p[i - 1]).norm();
-                return l;
-            }
         }  // namespace
 
         void PathQueryOptions::validate() const
@@ -80,9 +73,9 @@ namespace srm
                     throw InvalidArgument(std::string("planPath: the ") + what + " (" + formatNumber(p.x()) + ", " +
                                           formatNumber(p.y()) + ") is outside the grid");
 
-            // The exploration loop's clearances (Exploration.cpp): execution = radius + half a cell diagonal,
-            // planning = that + margin; the field reaches the planning clearance and two cells.
-            const double execRadius = options.robotRadius + 0.5 * std::sqrt(2.0) * g.resolution;
+            // The exploration loop's clearances: execution, and planning = that + margin; the field reaches the
+            // planning clearance and two cells.
+            const double execRadius = executionClearance(options.robotRadius, g.resolution);
             const double planRadius = execRadius + options.margin;
             DistanceField field(g, planRadius + 2.0 * g.resolution);
             field.compute([&grid](const Index &c) { return grid.state(c) == CellState::Occupied; });
@@ -130,7 +123,6 @@ namespace srm
                 optimization::PathRewardOptions ro;
                 ro.lambda = options.lambda;
                 const auto reward = std::make_shared<optimization::PathReward>(grid, ro);
-                r.informationBefore = reward->evaluate(r.path).information;
                 const auto si = context.planSetup()->getSpaceInformation();
                 const auto space = context.planSetup()->getStateSpace();
                 optimization::CEMOptions o;
@@ -142,12 +134,13 @@ namespace srm
                 ompl::geometric::PathGeometric geometric(si);
                 for (const Position &x : r.path)
                     geometric.append(planners::toState(space, x).get());
-                cem.optimize(geometric, options.optimizationTime);
+                const optimization::PathOptimizationResult cemResult = cem.optimize(geometric, options.optimizationTime);
                 r.path = planners::pathPositions(geometric);
-                r.informationAfter = reward->evaluate(r.path).information;
+                r.informationBefore = cemResult.input.information;  // exact evaluations, by optimize()
+                r.informationAfter = cemResult.output.information;
                 r.optimizationTime = seconds(t1);
             }
-            r.length = length(r.path);
+            r.length = optimization::PathReward::pathLength(r.path);
             return r;
         }
     }  // namespace evaluation

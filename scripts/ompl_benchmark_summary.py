@@ -76,7 +76,6 @@ def main(argv):
            "JOIN plannerConfigs p ON r.plannerid = p.id" % (
                col(exp_cols, "map", "e"), col(exp_cols, "reference_length", "e"),
                ", ".join(col(run_cols, n, a) for n, a in wanted)))
-    rows = con.execute(sql).fetchall()
     explorations = []
     if "coverage" in run_cols:
         explorations = con.execute(
@@ -85,7 +84,8 @@ def main(argv):
             "WHERE r.coverage IS NOT NULL ORDER BY e.id, p.id" % (
                 col(exp_cols, "map", "e") if "map" in exp_cols else "e.name",
                 col(run_cols, "path_over_reference", "r"))).fetchall()
-        rows = con.execute(sql + " WHERE r.coverage IS NULL").fetchall()
+        sql += " WHERE r.coverage IS NULL"  # the planner runs
+    rows = con.execute(sql).fetchall()
     con.close()
     if explorations:
         print_explorations(explorations)

@@ -5,6 +5,7 @@
 #ifndef SRM_EVALUATION_PLANNING_CONTEXT_H
 #define SRM_EVALUATION_PLANNING_CONTEXT_H
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -21,6 +22,14 @@ namespace srm
 {
     namespace evaluation
     {
+        /** \brief Clearance of executed motions [m] for a robot of \a robotRadius on a grid of \a resolution: the grid
+            checkers measure between cell centres, and half a cell diagonal more keeps the disc clear of the obstacle
+            cells' squares (what World::discFits() checks). Planning adds its margin to it. */
+        inline double executionClearance(double robotRadius, double resolution)
+        {
+            return robotRadius + 0.5 * std::sqrt(2.0) * resolution;
+        }
+
         /** \brief What every planner backend of the exploration loop shares: the two OMPL setups on the partial map
             (planning with the robot radius plus half a cell diagonal plus the planning margin, execution without the
             margin), the motion rules (valid motions, the escape from a place walls seen since made too tight,
